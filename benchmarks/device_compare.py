@@ -1,7 +1,7 @@
 """CPU vs CUDA agreement across machines: run the small dam-break case of
 tests/test_sph_devices.py on one device and save the state (npz); `compare` checks two files.
 
-    python benchmarks/device_compare.py run cuda:0 out_cuda.npz
+    python benchmarks/device_compare.py run cuda:0 out_cuda.npz [lanes]
     python benchmarks/device_compare.py run cpu out_cpu.npz
     python benchmarks/device_compare.py compare out_cpu.npz out_cuda.npz
 """
@@ -13,7 +13,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 
 
-def run(device, out, steps=100):
+def run(device, out, steps=100, lanes=None):
     import warp as wp
 
     wp.config.log_level = wp.LOG_WARNING
@@ -22,7 +22,7 @@ def run(device, out, steps=100):
     a = 0.05
     case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
     cfg = sph.RunConfig(dim=2, dp=a / 10, coefsound=20.0, device=device, progress=False, steps_per_graph=50,
-                        sort_every=0)
+                        sort_every=0, lanes=lanes)
     s = sph.Solver(case, cfg)
     s.run_steps(steps)
     P = s.particles()
@@ -41,6 +41,6 @@ def compare(a, b):
 
 if __name__ == "__main__":
     if sys.argv[1] == "run":
-        run(sys.argv[2], sys.argv[3])
+        run(sys.argv[2], sys.argv[3], lanes=int(sys.argv[4]) if len(sys.argv) > 4 else None)
     else:
         compare(sys.argv[2], sys.argv[3])

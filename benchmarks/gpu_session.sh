@@ -1,20 +1,42 @@
 #!/usr/bin/env bash
-# GPU session driver (device machine): bash benchmarks/gpu_session.sh <phase>; output under $OUT
+# GPU session driver (device machine): bash benchmarks/gpu_session.sh <phase>; output under $OUT.
+# Staging first (see ../shared/gpu/pack-warp.sh): call 1 carries .gpu/site.part-00 and .whl and runs
+# phase "stage"; call 2 carries .gpu/site.part-01 and runs any phase (it unpacks Warp on first use).
 set -o pipefail
 export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
-phase=${1:-all}
+phase=${1:-profile}
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
+if [ "$phase" = stage ]; then
+  mkdir -p /tmp/stage && cp .gpu/site.part-00 /tmp/stage/ || exit 3
+  python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/whl .whl/*.whl || exit 3
+  nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
+  exit 0
+fi
+if [ ! -d /tmp/site/warp ]; then
+  test -f /tmp/stage/site.part-00 || { echo "fresh machine: repeat the stage call"; exit 3; }
+  test -f .gpu/site.part-01 || { echo "carry .gpu/site.part-01"; exit 3; }
+  mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
+fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
+lanes2=$(cat /tmp/best_lanes_2d 2>/dev/null || echo 16)
+lanes3=$(cat /tmp/best_lanes_3d 2>/dev/null || echo 32)
 case $phase in
-all)
-  timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda.npz 2>&1 | f | tail -3
-  timeout ${PAPER_TIMEOUT:-400} python3 benchmarks/paper_run.py --device cuda --wall-budget ${PAPER_BUDGET:-330} \
-      --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | grep -v "^\[sph\] t =" | tail -25
-  timeout ${BENCH_TIMEOUT:-150} python3 benchmarks/sph_throughput.py --device cuda --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 \
-      --steps 200 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
+profile)   # device agreement + per-stage profile and lane-width choice, 2D paper resolution and 3D 2 M
+  for ln in 1 16; do timeout 120 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l$ln.npz $ln 2>&1 | f | tail -3; done
+  timeout 240 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,4,8,16,32 \
+      --out $OUT/profile_2d.json 2>&1 | f
+  timeout 300 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,8,16,32,64 --steps 150 --reps 5 \
+      --out $OUT/profile_3d.json 2>&1 | f
+  python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
+  python3 benchmarks/pick_lanes.py $OUT/profile_3d.json > /tmp/best_lanes_3d
+  echo "best lanes: 2D $(cat /tmp/best_lanes_2d), 3D $(cat /tmp/best_lanes_3d)"
   ;;
-phys)
-  timeout 100 python3 tests/test_sph_hydrostatic.py cuda 0.00125 60 2.0 2>&1 | f | tail -2 | tee $OUT/phys.log
-  timeout 100 python3 tests/test_sph_sway.py cuda 0.002 60 2>&1 | f | tail -2 | tee -a $OUT/phys.log
+paper)     # the 2D paper run (35 s); stops at the wall budget with a checkpoint to resume from
+  timeout ${PAPER_TIMEOUT:-585} python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget ${PAPER_BUDGET:-540} \
+      --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -40
+  ;;
+sweep)     # throughput vs particle count, 2D and 3D, to >= 5 M particles
+  timeout ${BENCH_TIMEOUT:-400} python3 benchmarks/sph_throughput.py --device cuda --lanes2d $lanes2 --lanes3d $lanes3 \
+      --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e4,1e5,1e6,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   ;;
 esac

@@ -1,8 +1,9 @@
 """The 2D paper run (p25-sway-1.08hz-6.52mm, dp 0.8 mm, 35 s) within a wall-clock budget.
 
-Runs the scene with the paper defaults and stops early, writing the probes recorded so far, if
-the wall budget would be exceeded (so that a capped device session still returns data); the
-dataset attribute `sim_time_reached_s` says how far it got.
+Runs the scene with the paper defaults and stops early if the wall budget would be exceeded (so
+that a capped device session still returns data): it then writes the probes recorded so far to
+`<out>.partial.nc` (attribute `sim_time_reached_s`) and, with --checkpoint, a restart file that
+the next invocation resumes from.
 
     python benchmarks/paper_run.py --device cuda --wall-budget 330 --out probes.nc
 """
@@ -26,33 +27,47 @@ def main():
     ap.add_argument("--dp", type=float, default=0.8e-3)
     ap.add_argument("--device", default=None)
     ap.add_argument("--wall-budget", type=float, default=1e9)
+    ap.add_argument("--lanes", type=int, default=None, help="threads per particle (default: solver's)")
+    ap.add_argument("--checkpoint", default=None, help="npz: resume from it if present; written when the budget stops the run")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     import sloshing.probes
 
-    cfg = sph.RunConfig(dim=a.dim, dp=a.dp, device=a.device, progress=True)
+    cfg = sph.RunConfig(dim=a.dim, dp=a.dp, device=a.device, progress=True, lanes=a.lanes)
     t0 = time.perf_counter()
     s = sph.make_solver(a.scene, cfg)
+    if a.checkpoint and os.path.exists(a.checkpoint):
+        s.load_checkpoint(a.checkpoint)
+        print(f"[paper] resumed from {a.checkpoint} at t = {s.time_now():.4f} s", flush=True)
     print(f"[paper] {s.n} particles ({s.n_fluid} fluid), h = {s.h:.4e} m, c0 = {s.c0:.2f} m/s, "
           f"dt_nominal = {s.dt_nominal:.3e} s, setup {time.perf_counter() - t0:.1f} s", flush=True)
-    t = 0.0
+    t = s.time_now()
     step_s = 0.5
+    t_prev = t
     while t < s.end_time - 1e-12:
         w0 = time.perf_counter()
         t = min(s.end_time, t + step_s)
         s.advance_to(t, progress=False)
         el = time.perf_counter() - t0
-        rate = step_s / max(time.perf_counter() - w0, 1e-9)
+        rate = (s.time_now() - t_prev) / max(time.perf_counter() - w0, 1e-9)
+        t_prev = s.time_now()
         print(f"[paper] t = {s.time_now():.3f} s  steps {s.steps_done()}  wall {el:.1f} s  "
               f"({rate:.3f} sim-s per wall-s, {s.n * s.steps_done() / max(s.wall_time, 1e-9):.3e} particle-steps/s)",
               flush=True)
         if el + step_s / rate > a.wall_budget:
             print(f"[paper] wall budget {a.wall_budget} s reached at t = {s.time_now():.3f} s", flush=True)
+            if a.checkpoint:
+                s.save_checkpoint(a.checkpoint)
+                print(f"[paper] checkpoint {a.checkpoint} written; rerun to resume", flush=True)
             break
     ds = sph.to_dataset(s)
     ds.attrs["sim_time_reached_s"] = float(s.time_now())
     ds.attrs["end_time_requested_s"] = float(s.end_time)
-    sloshing.probes.write(ds, a.out)
+    out = a.out
+    if s.time_now() < s.end_time - 1e-9:      # never a partial file under the complete name
+        out = os.path.splitext(a.out)[0] + ".partial.nc"
+    sloshing.probes.write(ds, out)
+    print(f"[paper] wrote {out}", flush=True)
     print(s.summary(), flush=True)
 
 

@@ -44,6 +44,8 @@ def main():
     ap.add_argument("--sizes3d", default="1e4,1e5,1e6,2e6,5e6")
     ap.add_argument("--steps", type=int, default=0, help="timed steps (0: auto, ~2e9 particle-steps / n, 100..5000)")
     ap.add_argument("--coefh", type=float, default=1.2)
+    ap.add_argument("--lanes2d", type=int, default=None, help="threads per particle in 2D (default: solver's)")
+    ap.add_argument("--lanes3d", type=int, default=None, help="threads per particle in 3D (default: solver's)")
     ap.add_argument("--out", default="benchmarks/results/sph_throughput.json")
     ap.add_argument("--order", default="size", choices=("size", "dim"), help="run order (size: small first)")
     a = ap.parse_args()
@@ -55,7 +57,8 @@ def main():
     for dim, tgt in jobs:
         if True:
             case, dp = make_case(dim, tgt, a.coefh)
-            cfg = sph.RunConfig(dim=dim, dp=dp, coefh=a.coefh, device=str(dev), progress=False, coefsound=60.0)
+            cfg = sph.RunConfig(dim=dim, dp=dp, coefh=a.coefh, device=str(dev), progress=False, coefsound=60.0,
+                                lanes=a.lanes2d if dim == 2 else a.lanes3d)
             t0 = time.perf_counter()
             s = sph.Solver(case, cfg)
             s.run_steps(1)
@@ -70,7 +73,7 @@ def main():
                        coefh=a.coefh, steps=done, wall_s=round(wall, 4),
                        particle_steps_per_s=s.n * done / wall, steps_per_s=done / wall,
                        sim_time_s=s.time_now(), list_rebuilds=rebuilds, max_neighbours=s.max_nbr,
-                       setup_s=round(setup, 2), steps_per_graph=cfg.steps_per_graph)
+                       setup_s=round(setup, 2), steps_per_graph=cfg.steps_per_graph, lanes=s.lanes)
             rows.append(row)
             print(json.dumps(row), flush=True)
             del s

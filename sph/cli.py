@@ -55,7 +55,7 @@ def main(argv=None) -> int:
 
     kw = {f.name: getattr(args, f.name) for f in dataclasses.fields(RunConfig)
           if f.name not in ("progress",) and hasattr(args, f.name)}
-    for k in ("boundary_layers", "max_neighbours", "shift_fs_threshold"):
+    for k in ("boundary_layers", "max_neighbours", "shift_fs_threshold", "lanes"):
         if isinstance(kw.get(k), str):
             kw[k] = None if kw[k].lower() == "none" else (float(kw[k]) if k == "shift_fs_threshold" else int(kw[k]))
     kw["progress"] = not args.quiet

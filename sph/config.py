@@ -49,6 +49,9 @@ class RunConfig:
                                      # fallback_rebuild_every steps + skin guard; "conditional"; or an int K
     fallback_rebuild_every: int = 10 # used if the driver cannot capture the conditional rebuild
     max_neighbours: int | None = None  # None -> estimated from lattice density
+    lanes: int | None = None         # threads per particle in the interaction pass: 1 = one thread per particle,
+                                     # > 1 = one block of `lanes` threads per particle (tile reductions);
+                                     # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_lanes.py)
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
     # --- run control / blow-up detection ---
     steps_per_graph: int = 100       # CUDA graph: steps captured per graph launch
@@ -74,6 +77,8 @@ class RunConfig:
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         if self.gauge_rate_hz < 1000.0:
             raise ValueError("gauge_rate_hz must be >= 1000 Hz")
+        if self.lanes is not None and (int(self.lanes) != self.lanes or not 1 <= self.lanes <= 256):
+            raise ValueError(f"lanes must be an integer in [1, 256], got {self.lanes}")
         if self.rebuild not in ("auto", "conditional"):
             try:
                 k = int(self.rebuild)
@@ -86,5 +91,6 @@ class RunConfig:
 # Solver kernel / material constants of the water phase (single phase now; an air phase slots
 # in as material 1 with its own rho0, c0, EOS eq. 13 parameters).
 MAT_WATER = 0
+LANES_CUDA = {2: 16, 3: 32}      # default lanes per particle on CUDA, by dimension
 KIND_FLUID = 0
 KIND_BOUND = 1

@@ -35,6 +35,8 @@ class Params:
     r_list: float            # Verlet list radius 2h + skin [m]
     disp_rebuild: float      # rebuild when a particle moved more than this since the last build [m]
     max_nbr: int
+    nbr_si: int              # list entry k of particle i at nbr[i * nbr_si + k * nbr_sk]
+    nbr_sk: int
     rho_lo: float            # allowed fluid density band, relative to rho0
     rho_hi: float
     shift_a: float           # particle shifting coefficient A (0 = off)
@@ -92,7 +94,7 @@ class State:
         self.drho = z(float)           # drho/dt [kg/m^3/s]
         self.shift = z(wp.vec3)        # shifting displacement direction (grad C)
         self.pos_build = z(wp.vec3)    # positions at the last neighbour build
-        self.nbr = wp.zeros(n * max_nbr, dtype=int, device=device)   # neighbour k of i at k*n + i
+        self.nbr = wp.zeros(n * max_nbr, dtype=int, device=device)   # see Params.nbr_si / nbr_sk
         self.nbr_count = z(int)
         self.time = wp.zeros(1, dtype=wp.float64, device=device)
         self.dt = wp.zeros(1, dtype=float, device=device)

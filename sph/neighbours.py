@@ -2,8 +2,9 @@
 
 The list of particle i holds every j != i with |r_i - r_j| < r_list = 2h + skin at build time
 (boundary particles keep fluid neighbours only, since DBC boundary particles interact with fluid
-only). Storage is transposed, nbr[k * n + i], so that consecutive threads read consecutive
-words. The list stays valid while every particle has moved less than skin/2 since the build
+only). Entry k of particle i sits at nbr[i * nbr_si + k * nbr_sk]: transposed (si = 1, sk = n) for
+the thread-per-particle interaction, so consecutive threads read consecutive words; row-major
+(si = max_nbr, sk = 1) for the tiled one, so consecutive lanes of one particle's block do. The list stays valid while every particle has moved less than skin/2 since the build
 (then no pair can have closed from >= r_list to < 2h); the integrator flags a rebuild on device
 once any particle has moved more than `disp_rebuild` = 0.4 skin, leaving 0.1 skin for the motion
 within one step (CFL-limited to ~0.2 h Ma << 0.1 skin).
@@ -47,7 +48,7 @@ def build_lists(
                 d = p - pos[j]
                 if wp.dot(d, d) < r2max:
                     if cnt < prm.max_nbr:
-                        nbr[cnt * n + i] = j
+                        nbr[i * prm.nbr_si + cnt * prm.nbr_sk] = j
                         cnt += 1
                     else:
                         over = 1
@@ -72,12 +73,15 @@ def brute_force_pairs(pos: np.ndarray, kind: np.ndarray, radius: float) -> set:
     return set(zip(i.tolist(), j.tolist()))
 
 
-def lists_to_pairs(nbr: np.ndarray, nbr_count: np.ndarray) -> set:
+def lists_to_pairs(nbr: np.ndarray, nbr_count: np.ndarray, si: int | None = None, sk: int | None = None) -> set:
+    """(i, j) pairs of the device lists; strides default to the transposed layout."""
     n = nbr_count.shape[0]
+    si = 1 if si is None else si
+    sk = n if sk is None else sk
     out = set()
     for i in range(n):
         for k in range(int(nbr_count[i])):
-            out.add((i, int(nbr[k * n + i])))
+            out.add((i, int(nbr[i * si + k * sk])))
     return out
 
 

@@ -42,6 +42,103 @@ from .kernels import wendland_f
 from .model import Params
 
 
+vec10 = wp.types.vector(length=10, dtype=float)
+
+
+@wp.struct
+class PairSums:
+    """Per-particle partial sums over neighbours (one set per thread; lanes are summed in the tiled kernel)."""
+
+    acc: wp.vec3        # pressure + viscous acceleration [m/s^2]
+    drho: float         # continuity sum [kg/m^3/s]
+    ddiff: float        # delta-SPH sum over fluid neighbours [kg/m^3/s]
+    gradc: wp.vec3      # shifting: grad C [1/m]
+    divr: float         # shifting: div r [-]
+    near_bound: float   # boundary neighbours seen (count)
+    visc_max: float     # max_b |h v_ab.r_ab / (r_ab^2 + eta^2)| [m/s]
+
+
+@wp.func
+def nbr_at(prm: Params, nbr: wp.array(dtype=int), i: int, k: int):
+    """Neighbour k of particle i; layout i * nbr_si + k * nbr_sk (see neighbours.py)."""
+    return nbr[i * prm.nbr_si + k * prm.nbr_sk]
+
+
+@wp.func
+def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: float, pri: float,
+              c0i: float, rho0i: float, bi: float, gammai: float, fluid_i: bool, want_shift: int,
+              pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
+              prs: wp.array(dtype=float), mass: wp.array(dtype=float), kind: wp.array(dtype=int),
+              mat: wp.array(dtype=int), mat_c0: wp.array(dtype=float)):
+    """Add neighbour j's terms of eqs. 9, 11 (and shifting) for particle i (module doc)."""
+    out = s
+    h = prm.h
+    rij = pi - pos[j]
+    r2 = wp.dot(rij, rij)
+    if r2 >= 4.0 * h * h or r2 < 1.0e-18:
+        return out
+    fac = wendland_f(wp.sqrt(r2) / h, prm.ad, h)
+    gw = rij * fac
+    vij = vi - vel[j]
+    mj = mass[j]
+    rhoj = rho[j]
+    out.drho += mj * wp.dot(vij, gw)
+    if fluid_i:
+        vr = wp.dot(vij, rij)
+        mu = h * vr / (r2 + prm.eta2)
+        out.visc_max = wp.max(out.visc_max, wp.abs(mu))
+        pterm = (pri + prs[j]) / (rhoi * rhoj)
+        if vr < 0.0:
+            cbar = 0.5 * (c0i + mat_c0[mat[j]])
+            pterm += -prm.visc_alpha * cbar * mu / (0.5 * (rhoi + rhoj))
+        out.acc -= mj * pterm * gw
+        if kind[j] != 0:
+            out.near_bound += 1.0
+        elif prm.delta_mode > 0:
+            psi = rhoj - rhoi
+            if prm.delta_mode == 2:
+                # hydrostatic density difference rho^H_b - rho^H_a (Fourtakas et al. 2019)
+                zab = pi[2] - pos[j][2]
+                psi -= rho0i * (wp.pow(1.0 + rho0i * (-prm.gravity[2]) * zab / bi, 1.0 / gammai) - 1.0)
+            # (r_ba . grad_a W_ab)/|r_ab|^2 = -fac   (diffusive sign, see module doc)
+            out.ddiff += 2.0 * prm.delta * h * c0i * psi * (-fac) * mj / rhoj
+        if want_shift != 0:
+            vj = mj / rhoj
+            out.gradc += gw * vj
+            out.divr -= vj * wp.dot(rij, gw)
+    return out
+
+
+@wp.func
+def particle_rates(prm: Params, i: int, s: PairSums, fluid_i: bool, rhoi: float, rho0i: float, c0i: float,
+                   gammai: float, want_dt: int, want_shift: int,
+                   acc: wp.array(dtype=wp.vec3), drho: wp.array(dtype=float), shift: wp.array(dtype=wp.vec3),
+                   dt_min: wp.array(dtype=float)):
+    """Write dv/dt, drho/dt (and shifting) of particle i; fold its dt bound (eqs. 18-20) into dt_min."""
+    dr = s.drho
+    a = wp.vec3(0.0, 0.0, 0.0)
+    if fluid_i:
+        # DualSPHysics DELTA_Dynamic: no density diffusion for fluid particles with boundary neighbours
+        if s.near_bound == 0.0 or prm.delta_near_bound != 0:
+            dr += s.ddiff
+        a = s.acc + prm.gravity
+        if want_shift != 0:
+            gradc = s.gradc
+            if s.divr < prm.shift_fs:
+                gradc = wp.vec3(0.0, 0.0, 0.0)
+            shift[i] = gradc
+    acc[i] = a
+    drho[i] = dr
+    if want_dt != 0:
+        cand = prm.h / (sound_speed(rhoi, rho0i, c0i, gammai) + s.visc_max)
+        if fluid_i:
+            fa = wp.length(a)
+            if fa > 0.0:
+                cand = wp.min(cand, wp.sqrt(prm.h / fa))
+        if cand < dt_min[0]:
+            wp.atomic_min(dt_min, 0, cand)
+
+
 @wp.kernel
 def interact(
     prm: Params,
@@ -65,85 +162,68 @@ def interact(
     shift: wp.array(dtype=wp.vec3),
     dt_min: wp.array(dtype=float),
 ):
+    """One thread per particle (lanes = 1): its whole neighbour list in one loop."""
     i = wp.tid()
-    n = pos.shape[0]
-    h = prm.h
-    h2x4 = 4.0 * h * h
-    pi = pos[i]
-    vi = vel[i]
-    rhoi = rho[i]
-    pri = prs[i]
-    mi_ = mat[i]
-    c0i = mat_c0[mi_]
-    rho0i = mat_rho0[mi_]
+    m = mat[i]
     fluid_i = kind[i] == 0
-    cnt = nbr_count[i]
-    a = wp.vec3(0.0, 0.0, 0.0)
-    dr = float(0.0)
-    visc_max = float(0.0)
-    gradc = wp.vec3(0.0, 0.0, 0.0)
-    divr = float(0.0)
-    dd = 2.0 * prm.delta * h * c0i
-    ddiff = float(0.0)
-    near_bound = int(0)
-    for k in range(cnt):
-        j = nbr[k * n + i]
-        rij = pi - pos[j]
-        r2 = wp.dot(rij, rij)
-        if r2 >= h2x4 or r2 < 1.0e-18:
-            continue
-        q = wp.sqrt(r2) / h
-        fac = wendland_f(q, prm.ad, h)
-        gw = rij * fac
-        vij = vi - vel[j]
-        mj = mass[j]
-        rhoj = rho[j]
-        dr += mj * wp.dot(vij, gw)
-        if fluid_i:
-            vr = wp.dot(vij, rij)
-            mu = h * vr / (r2 + prm.eta2)
-            visc_max = wp.max(visc_max, wp.abs(mu))
-            pterm = (pri + prs[j]) / (rhoi * rhoj)
-            if vr < 0.0:
-                mj_ = mat[j]
-                cbar = 0.5 * (c0i + mat_c0[mj_])
-                pterm += -prm.visc_alpha * cbar * mu / (0.5 * (rhoi + rhoj))
-            a -= mj * pterm * gw
-            if kind[j] != 0:
-                near_bound = 1
-            else:
-                if prm.delta_mode > 0:
-                    psi = rhoj - rhoi
-                    if prm.delta_mode == 2:
-                        # hydrostatic density difference rho^H_b - rho^H_a (Fourtakas et al. 2019)
-                        zab = pi[2] - pos[j][2]
-                        psi -= rho0i * (wp.pow(1.0 + rho0i * (-prm.gravity[2]) * zab / mat_b[mi_], 1.0 / mat_gamma[mi_]) - 1.0)
-                    # (r_ba . grad_a W_ab)/|r_ab|^2 = -fac   (diffusive sign, see module doc)
-                    ddiff += dd * psi * (-fac) * mj / rhoj
-            if want_shift != 0:
-                vj = mj / rhoj
-                gradc += gw * vj
-                divr -= vj * wp.dot(rij, gw)
-    if fluid_i:
-        # DualSPHysics DELTA_Dynamic: no density diffusion for fluid particles with boundary neighbours
-        if near_bound == 0 or prm.delta_near_bound != 0:
-            dr += ddiff
-        a += prm.gravity
-        acc[i] = a
-        if want_shift != 0:
-            if divr < prm.shift_fs:
-                gradc = wp.vec3(0.0, 0.0, 0.0)
-            shift[i] = gradc
-    else:
-        acc[i] = wp.vec3(0.0, 0.0, 0.0)
-    drho[i] = dr
-    if want_dt != 0:
-        ci = sound_speed(rhoi, rho0i, c0i, mat_gamma[mi_])
-        cand = h / (ci + visc_max)
-        if fluid_i:
-            fa = wp.length(a)
-            if fa > 0.0:
-                cand = wp.min(cand, wp.sqrt(h / fa))
-        if cand < dt_min[0]:
-            wp.atomic_min(dt_min, 0, cand)
+    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
+    c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
+    s = PairSums()
+    for k in range(nbr_count[i]):
+        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
+                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
+    particle_rates(prm, i, s, fluid_i, rhoi, rho0i, c0i, gammai, want_dt, want_shift,
+                   acc, drho, shift, dt_min)
 
+
+@wp.kernel
+def interact_tiled(
+    prm: Params,
+    pos: wp.array(dtype=wp.vec3),
+    vel: wp.array(dtype=wp.vec3),
+    rho: wp.array(dtype=float),
+    prs: wp.array(dtype=float),
+    mass: wp.array(dtype=float),
+    kind: wp.array(dtype=int),
+    mat: wp.array(dtype=int),
+    mat_rho0: wp.array(dtype=float),
+    mat_c0: wp.array(dtype=float),
+    mat_b: wp.array(dtype=float),
+    mat_gamma: wp.array(dtype=float),
+    nbr: wp.array(dtype=int),
+    nbr_count: wp.array(dtype=int),
+    want_dt: int,
+    want_shift: int,
+    acc: wp.array(dtype=wp.vec3),
+    drho: wp.array(dtype=float),
+    shift: wp.array(dtype=wp.vec3),
+    dt_min: wp.array(dtype=float),
+):
+    """One block per particle (launch_tiled, block_dim = lanes): lane l takes list entries l, l + L, ...;
+    the partial sums are combined with tile reductions. On the CPU the block is one lane wide."""
+    i, lane = wp.tid()
+    lanes = wp.block_dim()
+    m = mat[i]
+    fluid_i = kind[i] == 0
+    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
+    c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
+    s = PairSums()
+    for k in range(lane, nbr_count[i], lanes):
+        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
+                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
+    part = vec10(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
+                 s.near_bound)
+    tot = wp.tile_sum(wp.tile(part, preserve_type=True))[0]
+    vmax_lane = s.visc_max + 0.0       # a value, not a struct-field reference, for wp.tile
+    vmax = wp.tile_max(wp.tile(vmax_lane))[0]
+    if lane == 0:
+        t = PairSums()
+        t.acc = wp.vec3(tot[0], tot[1], tot[2])
+        t.drho = tot[3]
+        t.ddiff = tot[4]
+        t.gradc = wp.vec3(tot[5], tot[6], tot[7])
+        t.divr = tot[8]
+        t.near_bound = tot[9]
+        t.visc_max = vmax
+        particle_rates(prm, i, t, fluid_i, rhoi, rho0i, c0i, gammai, want_dt, want_shift,
+                       acc, drho, shift, dt_min)

@@ -21,7 +21,7 @@ from . import gauges as _gauges
 from . import integrator as _int
 from . import neighbours as _nb
 from . import physics as _phys
-from .config import KIND_BOUND, KIND_FLUID, MAT_WATER, RunConfig
+from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, MAT_WATER, RunConfig
 from .eos import hydrostatic_density_np, tait_b
 from .geometry import Case, InputError, check_resolution, generate_particles, inward_planes
 from .kernels import alpha_d, smoothing_length
@@ -52,7 +52,7 @@ class Solver:
         self.device = _resolve_device(cfg.device)
         check_resolution(case, cfg.dp)
         dim, dp = cfg.dim, cfg.dp
-        self.dim = dim
+        self.dim, self.dp_m = dim, dp
         h = smoothing_length(dim, dp, cfg.coefh)
         g = case.gravity
         c0 = cfg.sound_speed if cfg.sound_speed is not None else cfg.coefsound * math.sqrt(g * case.d_swl)
@@ -109,6 +109,12 @@ class Solver:
         prm.r_list = r_list
         prm.disp_rebuild = 0.4 * cfg.skin_h * h
         prm.max_nbr = max_nbr
+        lanes = cfg.lanes if cfg.lanes is not None else (LANES_CUDA[dim] if self.device.is_cuda else 1)
+        self.lanes = int(lanes)
+        if self.lanes > 1:
+            prm.nbr_si, prm.nbr_sk = max_nbr, 1      # row-major: a particle's lanes read adjacent entries
+        else:
+            prm.nbr_si, prm.nbr_sk = 1, n            # transposed: adjacent threads read adjacent entries
         prm.rho_lo = cfg.rho_band
         prm.rho_hi = cfg.rho_band
         prm.shift_a = cfg.shift_coef if cfg.shifting else 0.0
@@ -197,11 +203,14 @@ class Solver:
 
     def _interact(self, want_dt):
         st, m = self.state, self.model
-        wp.launch(_phys.interact, self.n,
-                  inputs=[m.params, st.pos, st.vel, st.rho, st.prs, st.mass, st.kind, st.mat,
-                          m.mat_rho0, m.mat_c0, m.mat_b, m.mat_gamma, st.nbr, st.nbr_count,
-                          want_dt, 1 if (self.cfg.shifting and not want_dt) else 0],
-                  outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
+        args = dict(inputs=[m.params, st.pos, st.vel, st.rho, st.prs, st.mass, st.kind, st.mat,
+                            m.mat_rho0, m.mat_c0, m.mat_b, m.mat_gamma, st.nbr, st.nbr_count,
+                            want_dt, 1 if (self.cfg.shifting and not want_dt) else 0],
+                    outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
+        if self.lanes > 1:
+            wp.launch_tiled(_phys.interact_tiled, dim=[self.n], block_dim=self.lanes, **args)
+        else:
+            wp.launch(_phys.interact, self.n, **args)
 
     def _sample_gauges(self):
         if self.n_gauges == 0:
@@ -390,6 +399,34 @@ class Solver:
         self.advance_to(self.end_time, progress=progress)
         return self
 
+    # ------------------------------------------------------------------ restart
+    CHECKPOINT_FIELDS = ("pos", "vel", "rho", "prs", "mass", "kind", "mat", "ref", "pos0", "vel0", "rho0",
+                         "time", "step", "gauge_next", "gauge_buf", "n_rebuilds")
+
+    def save_checkpoint(self, path: str) -> None:
+        """Write the evolving state (npz) so that a later process can resume the run (load_checkpoint)."""
+        import os
+
+        self.check_error()
+        data = {k: getattr(self.state, k).numpy() for k in self.CHECKPOINT_FIELDS}
+        data["meta"] = np.array([self.n, self.n_fluid, self.dim, self.dp_m, self.end_time, self.wall_time])
+        tmp = path + ".part.npz"
+        np.savez(tmp, **data)
+        os.replace(tmp, path)
+
+    def load_checkpoint(self, path: str) -> None:
+        """Resume from save_checkpoint's file; the run set-up (scene, config) must be the same."""
+        data = np.load(path)
+        n, nf, dim, dp, end, wall = data["meta"]
+        if (int(n), int(nf), int(dim)) != (self.n, self.n_fluid, self.dim) or abs(dp - self.dp_m) > 1e-12 * dp \
+                or abs(end - self.end_time) > 1e-9:
+            raise InputError(f"checkpoint {path} is of another run (n={int(n)}, dim={int(dim)}, dp={dp}, end={end})")
+        for k in self.CHECKPOINT_FIELDS:
+            getattr(self.state, k).assign(data[k])
+        self.wall_time = float(wall)
+        self._graph = None          # recapture; lists are rebuilt for the loaded positions
+        self._rebuild()
+
     # ------------------------------------------------------------------ outputs
     def gauge_series(self):
         """(time_s (n,), total pressure Pa (n, G)) of the samples taken so far."""
@@ -412,4 +449,4 @@ class Solver:
         rate = self.n * steps / max(self.wall_time, 1e-9)
         return (f"[sph] done: {self.n} particles ({self.n_fluid} fluid), {steps} steps, "
                 f"t = {self.time_now():.4f} s, wall {self.wall_time:.1f} s, {rate:.3e} particle-steps/s, "
-                f"{int(self.state.n_rebuilds.numpy()[0])} list rebuilds, device {self.device}")
+                f"{int(self.state.n_rebuilds.numpy()[0])} list rebuilds, {self.lanes} lane(s)/particle, device {self.device}")

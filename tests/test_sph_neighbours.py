@@ -9,10 +9,12 @@ from sph.neighbours import brute_force_pairs, lists_to_pairs
 wp.config.log_level = wp.LOG_WARNING
 
 
+@pytest.mark.parametrize("lanes", [1, 16])   # transposed and row-major list layouts
 @pytest.mark.parametrize("dim", [2, 3])
-def test_lists_equal_brute_force(dim):
+def test_lists_equal_brute_force(dim, lanes):
     case = sph.box_case("box", 0.1, 0.06, 0.05, 0.04, length=0.04)
-    s = sph.Solver(case, sph.RunConfig(dim=dim, dp=0.005 if dim == 2 else 0.008, device="cpu", progress=False))
+    s = sph.Solver(case, sph.RunConfig(dim=dim, dp=0.005 if dim == 2 else 0.008, device="cpu", progress=False,
+                                       lanes=lanes))
     rng = np.random.default_rng(1)
     pos = s.state.pos.numpy()
     # disorder the fluid so that distances are not lattice values
@@ -23,7 +25,8 @@ def test_lists_equal_brute_force(dim):
     pos[kind == 0] += jitter[kind == 0]
     s.state.pos.assign(pos)
     s._rebuild()
-    got = lists_to_pairs(s.state.nbr.numpy(), s.state.nbr_count.numpy())
+    prm = s.model.params
+    got = lists_to_pairs(s.state.nbr.numpy(), s.state.nbr_count.numpy(), prm.nbr_si, prm.nbr_sk)
     ref = brute_force_pairs(pos.astype(np.float64), kind, s.model.params.r_list)
     # pairs within r_list * (1 -+ 1e-6) may differ by float32 rounding only
     d = lambda p: np.linalg.norm(pos[p[0]].astype(np.float64) - pos[p[1]])  # noqa: E731

@@ -111,10 +111,12 @@ def _devices():
     return [str(d) for d in wp.get_devices()]
 
 
+@pytest.mark.parametrize("lanes", [1, 16])
 @pytest.mark.parametrize("device", _devices())
-def test_interactions_match_numpy_reference(device):
-    # one interaction pass on a disordered, moving, non-uniform-density particle set
-    s = _lattice_solver(dict(delta=0.1, visc_alpha=0.07), device=device)
+def test_interactions_match_numpy_reference(device, lanes):
+    # one interaction pass on a disordered, moving, non-uniform-density particle set; lanes = 1 is the
+    # thread-per-particle kernel, 16 the tiled one (a block per particle; one lane wide on the CPU)
+    s = _lattice_solver(dict(delta=0.1, visc_alpha=0.07, lanes=lanes), device=device)
     rng = np.random.default_rng(3)
     pos = s.state.pos.numpy()
     kind = s.state.kind.numpy()

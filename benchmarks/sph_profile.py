@@ -1,0 +1,104 @@
+"""Per-stage cost of one SPH step on the current device, and the interaction kernel's lane width.
+
+Not a test. For each `--lanes` value it builds the solver on the scene, runs a warm-up chunk, then
+times (a) whole steps as the solver issues them (CUDA graphs) and (b) each stage alone: the stage
+is launched `--reps` times inside one CUDA graph (eager launches on the CPU), so that the figure
+is the stage's device time plus its graph-node overhead, not Python launch latency. Writes JSON.
+
+    python benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,8,16,32 --out prof2d.json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+
+import warp as wp  # noqa: E402
+
+wp.config.log_level = wp.LOG_WARNING
+import sph  # noqa: E402
+from sph import integrator as _int  # noqa: E402
+
+
+def _time_stage(solver, fn, reps):
+    dev = solver.device
+    fn()                               # module load / warm-up
+    wp.synchronize_device(dev)
+    if dev.is_cuda:
+        with wp.ScopedCapture(device=dev) as cap:
+            for _ in range(reps):
+                fn()
+        wp.capture_launch(cap.graph)   # instantiate
+        wp.synchronize_device(dev)
+        t0 = time.perf_counter()
+        wp.capture_launch(cap.graph)
+        wp.synchronize_device(dev)
+    else:
+        t0 = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        wp.synchronize_device(dev)
+    return (time.perf_counter() - t0) / reps * 1e6     # microseconds per launch
+
+
+def profile(scene, dim, dp, lanes, device, steps, reps, coefh):
+    cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes)
+    s = sph.make_solver(scene, cfg)
+    s.run_steps(1)
+    s.run_steps(steps // 5)            # warm-up: graph capture, sort
+    before = s.steps_done()
+    wall = s.run_steps(steps)
+    done = s.steps_done() - before
+    st, m = s.state, s.model
+    common = [m.params, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
+    dev = s.device
+    stages = {
+        "list_rebuild (HashGrid.build + build_lists)": s._rebuild,
+        "interact (with dt bound)": lambda: s._interact(1),
+        "interact (no dt bound)": lambda: s._interact(0),
+        "single-thread kernel (advance_time)": lambda: wp.launch(_int.advance_time, 1, inputs=[st.time, st.dt, st.step],
+                                                    device=dev),
+        "predictor": lambda: wp.launch(_int.predictor, s.n, inputs=common + [st.acc, st.drho],
+                                       outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0],
+                                       device=dev),
+        "gauges": s._sample_gauges,
+    }
+    # the repeated stages move the state a little (predictor, advance_time); the solver is discarded after
+    out = {k: round(_time_stage(s, f, reps), 2) for k, f in stages.items()}
+    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, lanes=s.lanes, particles=s.n, fluid=s.n_fluid,
+                max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,
+                steps=done, wall_s=round(wall, 4), steps_per_s=round(done / wall, 1),
+                us_per_step=round(wall / done * 1e6, 2), particle_steps_per_s=s.n * done / wall,
+                stage_us=out)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scene", default="p25-sway-1.08hz-6.52mm")
+    ap.add_argument("--dim", type=int, default=2)
+    ap.add_argument("--dp", type=float, default=0.8e-3)
+    ap.add_argument("--coefh", type=float, default=1.2)
+    ap.add_argument("--lanes", default="1,8,16,32")
+    ap.add_argument("--device", default=None)
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--reps", type=int, default=50)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    rows = []
+    for ln in [int(x) for x in a.lanes.split(",") if x]:
+        try:
+            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh)
+        except Exception as e:          # record and go on: one failing variant must not lose the others
+            row = dict(dim=a.dim, dp_m=a.dp, lanes=ln, error=f"{type(e).__name__}: {str(e)[:300]}")
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+        with open(a.out, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
