@@ -33,7 +33,8 @@ class RunConfig:
     cfl: float = 0.2                 # CFL number (Table 6; paper: 0.1 <= CFL <= 0.3)
     dt_collapse: float = 1e-3        # abort if dt < dt_collapse * (CFL h / c0)
     # --- boundaries ---
-    boundary: str = "dbc"            # "dbc" (Crespo et al. 2007); "mdbc" is not implemented yet
+    boundary: str = "dbc"            # "dbc" (Crespo et al. 2007) or "mdbc" (English et al. 2022, sph/boundary.py)
+    mdbc_det_min: float = 1e-3       # mDBC: |det A| below this -> zeroth-order (Shepard) boundary density
     boundary_layers: int | None = None   # None -> ceil(2h/dp) layers (covers the kernel support)
     # --- particle shifting (Lind et al. 2012, doi:10.1016/j.jcp.2011.10.027) ---
     shifting: bool = False
@@ -71,8 +72,10 @@ class RunConfig:
             raise ValueError(f"end time must be >= 0, got {self.end_time}")
         if self.density_diffusion not in ("molteni", "fourtakas", "none"):
             raise ValueError(f"unknown density_diffusion {self.density_diffusion!r}")
-        if self.boundary != "dbc":
-            raise ValueError(f"boundary {self.boundary!r} not implemented (only 'dbc')")
+        if self.boundary not in ("dbc", "mdbc"):
+            raise ValueError(f"unknown boundary {self.boundary!r} (use 'dbc' or 'mdbc')")
+        if not self.mdbc_det_min > 0:
+            raise ValueError(f"mdbc_det_min must be > 0, got {self.mdbc_det_min}")
         if not (0 < self.cfl <= 1):
             raise ValueError(f"cfl must be in (0, 1], got {self.cfl}")
         if self.gauge_rate_hz < 1000.0:

@@ -47,6 +47,7 @@ class Params:
     n_samples: int
     gauge_min_ksum: float
     n_planes: int
+    mdbc_det_min: float      # mDBC: first-order fit when |det A| >= this, else Shepard (boundary.py)
 
 
 @dataclass
@@ -87,6 +88,7 @@ class State:
         self.kind = z(int)
         self.mat = z(int)
         self.ref = z(wp.vec3)          # tank-frame reference position (boundary particles)
+        self.ghost = z(wp.vec3)        # tank-frame mDBC ghost node (boundary particles)
         self.pos0 = z(wp.vec3)         # step start (symplectic predictor-corrector)
         self.vel0 = z(wp.vec3)
         self.rho0 = z(float)

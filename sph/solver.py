@@ -17,6 +17,7 @@ import time as _time
 import numpy as np
 import warp as wp
 
+from . import boundary as _bnd
 from . import gauges as _gauges
 from . import integrator as _int
 from . import neighbours as _nb
@@ -127,6 +128,7 @@ class Solver:
         prm.gauge_min_ksum = cfg.gauge_min_kernel_sum
         planes = inward_planes(np.asarray(case.polygon, dtype=float))
         prm.n_planes = len(planes)
+        prm.mdbc_det_min = cfg.mdbc_det_min
 
         if case.motion is None:
             motion = static_motion(case.axis_z, self.end_time, dev)
@@ -156,6 +158,10 @@ class Solver:
         st = self.state = State(n, ng, n_samples, max_nbr, dev)
         st.pos.assign(wp.array(ref, dtype=wp.vec3, device=dev))
         st.ref.assign(wp.array(ref, dtype=wp.vec3, device=dev))
+        if cfg.boundary == "mdbc":
+            ghost = ref.copy()
+            ghost[nf:] = _bnd.ghost_nodes(bound, np.asarray(case.polygon, dtype=float), case.length_m, dim, dp)
+            st.ghost.assign(wp.array(ghost.astype(np.float32), dtype=wp.vec3, device=dev))
         st.rho.assign(wp.array(rho, dtype=float, device=dev))
         st.mass.assign(wp.array(mass, dtype=float, device=dev))
         st.kind.assign(wp.array(kind, dtype=int, device=dev))
@@ -212,6 +218,16 @@ class Solver:
         else:
             wp.launch(_phys.interact, self.n, **args)
 
+    def _boundary_density(self, dt_fraction):
+        """mDBC: boundary density from the ghost nodes at t + dt_fraction dt (DBC: nothing to do)."""
+        if self.cfg.boundary != "mdbc":
+            return
+        st, m = self.state, self.model
+        wp.launch(_bnd.mdbc_density, self.n,
+                  inputs=[m.params, m.motion, self.grid.id, st.time, st.dt, float(dt_fraction), st.kind, st.mat,
+                          st.ghost, st.pos, st.mass, m.mat_rho0, m.mat_b, m.mat_gamma],
+                  outputs=[st.rho, st.prs], device=self.device)
+
     def _sample_gauges(self):
         if self.n_gauges == 0:
             return
@@ -231,12 +247,14 @@ class Solver:
         else:
             wp.launch(_int.skin_guard, 1, inputs=[st.rebuild_flag, st.time, st.step],
                       outputs=[st.err, st.err_pos, st.err_time], device=dev)
+        self._boundary_density(0.0)
         self._interact(1)
         wp.launch(_int.finalize_dt, 1, inputs=[prm, st.dt_min, st.time],
                   outputs=[st.dt, st.step, st.err, st.err_pos, st.err_time], device=dev)
         common = [prm, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
         wp.launch(_int.predictor, self.n, inputs=common + [st.acc, st.drho],
                   outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0], device=dev)
+        self._boundary_density(0.5)
         self._interact(0)
         wp.launch(_int.corrector, self.n,
                   inputs=common + [st.acc, st.drho, st.shift, m.planes, 0.5 * float(self.case.length_m)],
@@ -251,7 +269,7 @@ class Solver:
         dev = self.device
         self.grid.build(st.pos, self.model.params.r_list)
         wp.launch(_nb.cell_order, self.n, inputs=[self.grid.id], outputs=[self._perm], device=dev)
-        for name in ("pos", "vel", "ref", "pos0", "vel0"):
+        for name in ("pos", "vel", "ref", "ghost", "pos0", "vel0"):
             a = getattr(st, name)
             wp.launch(_nb.gather_vec3, self.n, inputs=[a, self._perm], outputs=[self._tmp_vec], device=dev)
             wp.copy(a, self._tmp_vec)
@@ -400,7 +418,7 @@ class Solver:
         return self
 
     # ------------------------------------------------------------------ restart
-    CHECKPOINT_FIELDS = ("pos", "vel", "rho", "prs", "mass", "kind", "mat", "ref", "pos0", "vel0", "rho0",
+    CHECKPOINT_FIELDS = ("pos", "vel", "rho", "prs", "mass", "kind", "mat", "ref", "ghost", "pos0", "vel0", "rho0",
                          "time", "step", "gauge_next", "gauge_buf", "n_rebuilds")
 
     def save_checkpoint(self, path: str) -> None:

@@ -1,0 +1,121 @@
+"""Modified dynamic boundary conditions, mDBC (English et al. 2022, Comp. Part. Mech. 9:911-925,
+doi:10.1007/s40571-021-00403-3), as an option beside plain DBC (Crespo et al. 2007).
+
+Each boundary particle b has a ghost node g, its mirror image across the wall into the fluid
+(`ghost_nodes`, tank frame; it moves rigidly with the tank). Before every interaction pass the
+fluid density around g is fitted to first order (Liu & Liu 2006 kernel-gradient correction):
+
+    [ rho_g, grad rho_g ] = A^-1 [ sum_j m_j W_gj,  sum_j m_j grad_g W_gj ],
+                          (solved for rho - rho0, i.e. with (rho_j - rho0) V_j in place of m_j,
+                           which is the same in exact arithmetic and keeps float32 digits)
+    A = sum_j V_j [ W_gj            (r_j - r_g) W_gj           ]
+                  [ grad_g W_gj     (r_j - r_g) (x) grad_g W_gj ],   V_j = m_j / rho_j,
+
+over fluid particles j within 2h of g, and extrapolated back to the particle:
+
+    rho_b = rho_g + (r_b - r_g) . grad rho_g.
+
+If |det A| < 1e-3 (too few fluid neighbours for a gradient, e.g. near the free surface) the
+zeroth-order Shepard value rho_b = sum m_j W_gj / sum V_j W_gj is used; with no fluid at all
+rho_b = rho0. These are DualSPHysics' choices (JSphGpu_mdbc, "DBC vel=0" slip mode: boundary
+velocity stays the wall velocity). The boundary pressure then follows from the Tait EOS; the
+boundary's own continuity equation is not used.
+
+In 2D (x-z plane, y = 0) the y row and column of A are replaced by identity, so the same 4 x 4
+solve gives the 3 x 3 result.
+"""
+from __future__ import annotations
+
+import numpy as np
+import warp as wp
+
+from .eos import tait_pressure
+from .geometry import inward_planes, wall_distance
+from .kernels import wendland_f, wendland_w
+from .model import Params
+from .motion import Motion, motion_sample_q, rigid_pos
+
+
+def ghost_nodes(bound_xyz: np.ndarray, polygon: np.ndarray, length_m: float, dim: int, dp: float) -> np.ndarray:
+    """Tank-frame ghost node of each boundary particle: its mirror through the nearest wall point.
+
+    The wall is the section polygon (and the end walls y = +-L/2 in 3D). A particle outside the
+    polygon is mirrored through its nearest boundary point (an edge point, or the vertex at a
+    corner, as for DualSPHysics' corner normals). Staircase particles of sloped walls can lie just
+    inside the polygon or on it (wall distance in [0, dp/2)); their ghost is put one dp further in along
+    the nearest edge's inward normal, so that it sits in the fluid.
+    """
+    poly = np.asarray(polygon, dtype=float)
+    b = np.asarray(bound_xyz, dtype=float)
+    xz = b[:, [0, 2]]
+    p0 = poly
+    e = np.roll(poly, -1, axis=0) - p0
+    ee = np.sum(e * e, axis=1)
+    normals = inward_planes(poly)[:, :2]
+    ghost = b.copy()
+    chunk = 200_000
+    for s in range(0, len(b), chunk):
+        q = xz[s:s + chunk]
+        t = np.clip(np.einsum("pkc,kc->pk", q[:, None, :] - p0[None], e) / ee[None], 0.0, 1.0)
+        proj = p0[None] + t[..., None] * e[None]
+        d2 = np.sum((q[:, None, :] - proj) ** 2, axis=2)
+        k = np.argmin(d2, axis=1)
+        pw = proj[np.arange(len(q)), k]
+        inside = wall_distance(q, poly) >= -1e-6 * dp     # on or just inside the wall
+        g = np.where(inside[:, None], q + dp * normals[k], 2.0 * pw - q)
+        ghost[s:s + chunk, 0] = g[:, 0]
+        ghost[s:s + chunk, 2] = g[:, 1]
+    if dim == 3:
+        half = 0.5 * length_m
+        y = b[:, 1]
+        ghost[:, 1] = np.where(np.abs(y) > half, np.sign(y) * 2.0 * half - y, y)
+    else:
+        ghost[:, 1] = 0.0
+    return ghost
+
+
+@wp.kernel
+def mdbc_density(prm: Params, mo: Motion, grid: wp.uint64, time: wp.array(dtype=wp.float64),
+                 dt: wp.array(dtype=float), dt_fraction: float,
+                 kind: wp.array(dtype=int), mat: wp.array(dtype=int), ghost_ref: wp.array(dtype=wp.vec3),
+                 pos: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
+                 mat_rho0: wp.array(dtype=float), mat_b: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
+                 rho: wp.array(dtype=float), prs: wp.array(dtype=float)):
+    """Boundary density and pressure from the ghost-node fit (module doc), at t + dt_fraction dt."""
+    i = wp.tid()
+    if kind[i] == 0:
+        return
+    q = motion_sample_q(mo, time[0] + wp.float64(dt_fraction * dt[0]))
+    g = rigid_pos(ghost_ref[i], q, mo.axis_z)
+    h = prm.h
+    m = mat[i]
+    rho_ref = mat_rho0[m]
+    A = wp.mat44(0.0)
+    rhs = wp.vec4(0.0)
+    for j in wp.hash_grid_query(grid, g, prm.r_list):
+        if kind[j] == 0:
+            dgj = g - pos[j]
+            r2 = wp.dot(dgj, dgj)
+            if r2 < 4.0 * h * h:
+                qq = wp.sqrt(r2) / h
+                w = wendland_w(qq, prm.ad)
+                gw = dgj * wendland_f(qq, prm.ad, h)        # grad_g W_gj
+                rhoj = rho[j]
+                vj = mass[j] / rhoj
+                x = -dgj                                     # r_j - r_g
+                test = wp.vec4(w, gw[0], gw[1], gw[2])
+                basis = wp.vec4(1.0, x[0], x[1], x[2])
+                A += wp.outer(test, basis) * vj
+                rhs += test * ((rhoj - rho_ref) * vj)      # fit rho - rho0: float32 keeps the small part
+    r = rho_ref
+    if prm.dim == 2:
+        A[2, 2] = 1.0
+        rhs[2] = 0.0
+    det = wp.determinant(A)
+    if wp.abs(det) >= prm.mdbc_det_min:
+        sol = wp.inverse(A) * rhs                            # (rho_g - rho0, grad rho_g)
+        r = rho_ref + sol[0] + wp.dot(pos[i] - g, wp.vec3(sol[1], sol[2], sol[3]))
+    elif A[0, 0] > 0.0:
+        r = rho_ref + rhs[0] / A[0, 0]
+    rho[i] = r
+    prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
