@@ -28,15 +28,33 @@ profile)   # device agreement + per-stage profile and lane-width choice, 2D pape
   timeout 300 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,8,16,32,64 --steps 150 --reps 5 \
       --out $OUT/profile_3d.json 2>&1 | f
   python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
+  timeout 60 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes $(cat /tmp/best_lanes_2d) --boundary mdbc \
+      --out $OUT/profile_2d_mdbc.json 2>&1 | f
+  timeout 120 python3 tests/test_sph_sway.py cuda 0.002 20 2>&1 | f | tail -2 | tee $OUT/free_decay.log
   python3 benchmarks/pick_lanes.py $OUT/profile_3d.json > /tmp/best_lanes_3d
   echo "best lanes: 2D $(cat /tmp/best_lanes_2d), 3D $(cat /tmp/best_lanes_3d)"
   ;;
-paper)     # the 2D paper run (35 s); stops at the wall budget with a checkpoint to resume from
-  timeout ${PAPER_TIMEOUT:-585} python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget ${PAPER_BUDGET:-540} \
-      --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -40
+paper)     # quick 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
+           # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
+  t0=$SECONDS
+  if [ ! -f /tmp/best_lanes_2d ]; then
+    timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16,32 --steps 2000 --reps 20 \
+        --out $OUT/profile_2d.json 2>&1 | f
+    python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
+  fi
+  lanes2=$(cat /tmp/best_lanes_2d); echo "2D lanes: $lanes2"
+  budget=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 45 ))
+  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget $budget \
+      --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -30
   ;;
-sweep)     # throughput vs particle count, 2D and 3D, to >= 5 M particles
-  timeout ${BENCH_TIMEOUT:-400} python3 benchmarks/sph_throughput.py --device cuda --lanes2d $lanes2 --lanes3d $lanes3 \
-      --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e4,1e5,1e6,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
+sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
+  if [ ! -f /tmp/best_lanes_3d ]; then
+    timeout 200 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,32 --steps 100 --reps 3 \
+        --out $OUT/profile_3d.json 2>&1 | f
+    python3 benchmarks/pick_lanes.py $OUT/profile_3d.json > /tmp/best_lanes_3d
+  fi
+  lanes3=$(cat /tmp/best_lanes_3d); echo "3D lanes: $lanes3"
+  timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda --lanes2d $lanes2 --lanes3d $lanes3 \
+      --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   ;;
 esac

@@ -45,8 +45,8 @@ def _time_stage(solver, fn, reps):
     return (time.perf_counter() - t0) / reps * 1e6     # microseconds per launch
 
 
-def profile(scene, dim, dp, lanes, device, steps, reps, coefh):
-    cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes)
+def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc"):
+    cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes, boundary=boundary)
     s = sph.make_solver(scene, cfg)
     s.run_steps(1)
     s.run_steps(steps // 5)            # warm-up: graph capture, sort
@@ -67,9 +67,11 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh):
                                        device=dev),
         "gauges": s._sample_gauges,
     }
+    if boundary == "mdbc":
+        stages["mdbc boundary density"] = lambda: s._boundary_density(0.0)
     # the repeated stages move the state a little (predictor, advance_time); the solver is discarded after
     out = {k: round(_time_stage(s, f, reps), 2) for k, f in stages.items()}
-    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, lanes=s.lanes, particles=s.n, fluid=s.n_fluid,
+    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, particles=s.n, fluid=s.n_fluid,
                 max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,
                 steps=done, wall_s=round(wall, 4), steps_per_s=round(done / wall, 1),
                 us_per_step=round(wall / done * 1e6, 2), particle_steps_per_s=s.n * done / wall,
@@ -86,12 +88,13 @@ def main():
     ap.add_argument("--device", default=None)
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=50)
+    ap.add_argument("--boundary", default="dbc", choices=("dbc", "mdbc"))
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     rows = []
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:
-            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh)
+            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary)
         except Exception as e:          # record and go on: one failing variant must not lose the others
             row = dict(dim=a.dim, dp_m=a.dp, lanes=ln, error=f"{type(e).__name__}: {str(e)[:300]}")
         rows.append(row)

@@ -44,6 +44,7 @@ campaigns:
       p25-sway-sph2d-2.4mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0024}
       p25-sway-sph2d-1.6mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016}
       p25-sway-sph2d-0.8mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008}
+      p25-sway-sph2d-0.8mm-mdbc: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {boundary: mdbc}}
       p25-sway-sph3d-1.6mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 3, resolution_m: 0.0016}
       # Fig. 6 coefsound set (roll, 25 %)
       p25-roll-sph2d-cs20: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {coefsound: 20}}
@@ -54,7 +55,7 @@ campaigns:
       p50-roll-sph2d-0.8mm: {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.0008}
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-2mm, window_s: [15.0, 35.0],
-         candidates: [p25-sway-of-3mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph3d-1.6mm]}
+         candidates: [p25-sway-of-3mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph3d-1.6mm]}
       - {name: p25-roll, reference: p25-roll-of-2mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]}
       - {name: p50-sway, reference: p50-sway-of-2mm, window_s: [15.0, 35.0], candidates: [p50-sway-sph2d-0.8mm]}
