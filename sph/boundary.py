@@ -2,8 +2,9 @@
 doi:10.1007/s40571-021-00403-3), as an option beside plain DBC (Crespo et al. 2007).
 
 Each boundary particle b has a ghost node g, its mirror image across the wall into the fluid
-(`ghost_nodes`, tank frame; it moves rigidly with the tank). Before every interaction pass the
-fluid density around g is fitted to first order (Liu & Liu 2006 kernel-gradient correction):
+(`ghost_nodes`, tank frame; it moves rigidly with the tank). At the start of every step (and,
+with `mdbc_corrector`, again at the half step, DualSPHysics' MdbcCorrector) the fluid density
+around g is fitted to first order (Liu & Liu 2006 kernel-gradient correction):
 
     [ rho_g, grad rho_g ] = A^-1 [ sum_j m_j W_gj,  sum_j m_j grad_g W_gj ],
                           (solved for rho - rho0, i.e. with (rho_j - rho0) V_j in place of m_j,

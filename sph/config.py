@@ -35,6 +35,7 @@ class RunConfig:
     # --- boundaries ---
     boundary: str = "dbc"            # "dbc" (Crespo et al. 2007) or "mdbc" (English et al. 2022, sph/boundary.py)
     mdbc_det_min: float = 1e-3       # mDBC: |det A| below this -> zeroth-order (Shepard) boundary density
+    mdbc_corrector: bool = False     # mDBC: also refit at the half step (DualSPHysics MdbcCorrector, default off)
     boundary_layers: int | None = None   # None -> ceil(2h/dp) layers (covers the kernel support)
     # --- particle shifting (Lind et al. 2012, doi:10.1016/j.jcp.2011.10.027) ---
     shifting: bool = False

@@ -7,7 +7,8 @@ t (float64, so that 35 s / 6 us steps do not lose precision) and the step counte
   corrector:  v^{n+1} = v^n + dt F^{n+1/2},  r^{n+1} = r^n + dt/2 (v^n + v^{n+1})  (= eq. 17),
               rho^{n+1} = rho^n + dt D^{n+1/2}
 Boundary particles: positions/velocities from the rigid tank motion at t^{n+1/2} and t^{n+1};
-density as above but clamped to >= rho0 (DualSPHysics DBC, prevents fluid sticking to walls).
+DBC: density as above but clamped to >= rho0 (DualSPHysics DBC, prevents fluid sticking to walls);
+mDBC: density set by the ghost-node fit at the start of the step and held (boundary.py).
 
 Blow-up checks in the corrector (first error recorded, see model.raise_error): non-finite values;
 fluid density outside [(1 - band), (1 + band)] rho0 (band 0.2 default: a WCSPH run at Ma ~ 0.1
@@ -67,7 +68,8 @@ def predictor(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
         dq = motion_sample_dq(mo, th)
         pos[i] = rigid_pos(ref[i], q, mo.axis_z)
         vel[i] = rigid_vel(ref[i], q, dq, mo.axis_z)
-        r = wp.max(r + drho[i] * hd, mat_rho0[m])
+        if prm.mdbc == 0:
+            r = wp.max(r + drho[i] * hd, mat_rho0[m])
     rho[i] = r
     prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
 
@@ -121,7 +123,10 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
         dq = motion_sample_dq(mo, t1)
         pos[i] = rigid_pos(ref[i], q, mo.axis_z)
         vel[i] = rigid_vel(ref[i], q, dq, mo.axis_z)
-        r = wp.max(r, mat_rho0[m])
+        if prm.mdbc == 0:
+            r = wp.max(r, mat_rho0[m])
+        else:
+            r = rho0[i]        # mDBC: the fitted density holds through the step (refit at the next step)
     rho[i] = r
     prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
     dx = pos[i] - pos_build[i]

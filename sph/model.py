@@ -48,6 +48,7 @@ class Params:
     gauge_min_ksum: float
     n_planes: int
     mdbc_det_min: float      # mDBC: first-order fit when |det A| >= this, else Shepard (boundary.py)
+    mdbc: int                # 1: boundary density from mDBC ghost nodes (no boundary continuity update)
 
 
 @dataclass

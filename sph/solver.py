@@ -129,6 +129,7 @@ class Solver:
         planes = inward_planes(np.asarray(case.polygon, dtype=float))
         prm.n_planes = len(planes)
         prm.mdbc_det_min = cfg.mdbc_det_min
+        prm.mdbc = 1 if cfg.boundary == "mdbc" else 0
 
         if case.motion is None:
             motion = static_motion(case.axis_z, self.end_time, dev)
@@ -254,7 +255,8 @@ class Solver:
         common = [prm, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
         wp.launch(_int.predictor, self.n, inputs=common + [st.acc, st.drho],
                   outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0], device=dev)
-        self._boundary_density(0.5)
+        if self.cfg.mdbc_corrector:
+            self._boundary_density(0.5)
         self._interact(0)
         wp.launch(_int.corrector, self.n,
                   inputs=common + [st.acc, st.drho, st.shift, m.planes, 0.5 * float(self.case.length_m)],
