@@ -38,14 +38,16 @@ paper)     # quick 2D lane-width check (if not done), then the 2D paper run (35 
            # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
   t0=$SECONDS
   if [ ! -f /tmp/best_lanes_2d ]; then
-    timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16,32 --steps 2000 --reps 20 \
+    timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16 --steps 1500 --reps 10 \
         --out $OUT/profile_2d.json 2>&1 | f
     python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
   fi
   lanes2=$(cat /tmp/best_lanes_2d); echo "2D lanes: $lanes2"
+  [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
   budget=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 45 ))
   timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget $budget \
       --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -30
+  [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
   ;;
 sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
   if [ ! -f /tmp/best_lanes_3d ]; then

@@ -27,6 +27,41 @@ gauge height.
 3D: the same section is extruded over y in [-L/2, L/2] with ``round(L / cell)`` cells and
 front/back are walls; 2D: one cell of thickness ``cell`` in y and front/back are ``empty``
 (OpenFOAM v1912 User Guide, 4.3 "Mesh generation with blockMesh"; 5.2.1 "2D" / empty).
+
+Layout ``"cgrid"`` (``plan(..., layout="cgrid")``; NOT yet what ``case.py`` uses, see below)
+-------------------------------------------------------------------------------------------
+
+Why: with horizontal rows of ``nx`` cells, the grid line next to a 1:2 chamfer must travel
+0.08 m sideways over 0.04 m of height, so the faces along the whole bottom chamfer are 63 deg
+non-orthogonal and the floor/chamfer knuckle (153.4 deg) is one cell's corner (skewness 4.3):
+the cell where the roll runs diverge (package docstring). No grading of the rows can change
+that; the knuckle must lie inside a block edge. So the bottom is one C-grid region, three
+straight-edged blocks (left chamfer, floor, right chamfer) side by side: their bottom edges are
+the U of wall chamfer-floor-chamfer (nx cells of about equal length, so both floor knuckles
+are nodes with one grid line through them), their top is the horizontal line at the wall top
+``z_wall`` (the next vertex height above the chamfer knuckles; 0.16 m here) with the same
+uniform nx cells as the rows above, and their side edges are the vertical walls from the
+chamfer knuckle to ``z_wall``. Every layer of the C-grid runs from one side wall to the other;
+in the middle it spans 0..z_wall, at the walls only z_knuckle..z_wall, so the wall rows are
+finer (``nz`` scaled so that the C-grid has ~z_wall / cell layers: 3 mm at the wall, 4 mm in
+the middle for 4 mm cells). The one-cell corner at the chamfer/wall knuckle (116.6 deg) is
+the worst bottom cell: 26.6 deg non-orthogonality. Above ``z_wall`` the rows are as in
+``"rows"`` (the 45 deg top chamfer keeps its 45 deg faces), each split at the C-grid's two
+vertical block lines so that block faces match (blockMesh merges only whole block faces).
+checkMesh at 4 mm (p25 and p50): max non-orthogonality 44.6 deg (top chamfer; bottom 26.2),
+max skewness 1.90, "Mesh OK"; rows: 63.1 deg, 4.30, 1 failed check.
+
+What stays: ``levels_m``/``nz`` still describe horizontal rows at the side walls (the C-grid
+side edges are graded with one multi-grading section per row, so the wall nodes are
+``z_faces_m()``: gauge bands, the elevation columns and ``n_cells = nx * sum(nz) * ny`` hold);
+the band from the floor to the knuckle has ``nz = 0`` (its cells are the C-grid's, counted in
+the wall rows). What does not: C-grid layers are not horizontal (they follow the U near the
+bottom), so the calm surface cuts cells and ``case.initial_alpha`` (one value per row) is
+wrong for it. :func:`water_fraction` gives the exact per-cell fraction for either layout (it
+equals ``initial_alpha`` for ``"rows"``; cells are the bilinear images of the block grading,
+which is what blockMesh makes of straight-edged blocks: :func:`cell_polygons`, checked against
+``writeCellCentres`` in the tests). Using the cgrid in runs therefore needs ``case.py`` to call
+``plan(..., layout="cgrid")`` and ``water_fraction`` instead of ``initial_alpha``.
 """
 
 from __future__ import annotations
@@ -38,7 +73,7 @@ import numpy as np
 
 from sloshing import scene as _scene
 
-__all__ = ["MeshPlan", "MeshError", "plan", "block_mesh_dict", "x_extent_at"]
+__all__ = ["MeshPlan", "MeshError", "plan", "block_mesh_dict", "x_extent_at", "cell_polygons", "water_fraction"]
 
 _EPS = 1e-9
 
@@ -63,6 +98,9 @@ class MeshPlan:
     dim: int
     length_m: float
     cell_m: float
+    layout: str = "rows"  # "rows" or "cgrid" (module docstring)
+    n_side: tuple[int, int] = (0, 0)  # cgrid: cells along the left / right bottom chamfer
+    k_cgrid: int = 0  # cgrid: levels_m[k_cgrid] is the top of the C-grid block (wall top)
 
     @property
     def n_cells(self) -> int:
@@ -73,7 +111,9 @@ class MeshPlan:
         zs = [self.levels_m[0]]
         for k, n in enumerate(self.nz):
             a, b = self.levels_m[k], self.levels_m[k + 1]
-            zs += list(a + (b - a) * np.arange(1, n + 1) / n)
+            # n == 0: the cgrid's bottom band, which has no rows of its own (its cells are counted
+            # in the wall rows above it); its top is still listed
+            zs += list(a + (b - a) * np.arange(1, n + 1) / n) if n else [b]
         return np.array(zs)
 
 
@@ -109,8 +149,15 @@ def plan(
     gauges_xz: list[tuple[float, float]] = (),
     dim: int = 2,
     length_m: float = 0.0,
+    layout: str = "rows",
 ) -> MeshPlan:
-    """Choose the rows (module docstring) for a section polygon and a target cell size (m)."""
+    """Choose the rows (module docstring) for a section polygon and a target cell size (m).
+
+    ``layout``: ``"rows"`` (fanned rows, the default) or ``"cgrid"`` (C-grid bottom block,
+    module docstring; needs a floor, one sloped chamfer per side and vertical walls above them).
+    """
+    if layout not in ("rows", "cgrid"):
+        raise MeshError(f"layout must be 'rows' or 'cgrid', got {layout!r}")
     poly = np.asarray(poly, dtype=float)
     if not (cell_m > 0 and math.isfinite(cell_m)):
         raise MeshError(f"cell size must be a positive number of metres, got {cell_m!r}")
@@ -172,7 +219,56 @@ def plan(
     ny = 1 if dim == 2 else max(1, int(round(length_m / cell_m)))
     if dim == 3 and not length_m > 0:
         raise MeshError("3D mesh needs a positive tank length")
+    if layout == "cgrid":
+        return _cgrid_plan(poly, levels, bands, nx, ny, dim, float(length_m), float(cell_m))
     return MeshPlan(tuple(levels), tuple(nz), nx, ny, dim, float(length_m), float(cell_m))
+
+
+def _cgrid_shape(poly: np.ndarray) -> tuple[float, float, float]:
+    """(z_floor, z_knuckle, z_wall_top) of a section with a floor, one sloped chamfer per side
+    reaching the same height z_knuckle, and vertical side walls from there to z_wall_top."""
+    mand = sorted({round(float(z), 12) for z in poly[:, 1]})
+    if len(mand) < 3:
+        raise MeshError("cgrid layout needs a floor, bottom chamfers and vertical side walls")
+    z0, zk, zw = mand[:3]
+    (l0, r0), (lk, rk), (lw, rw) = (x_extent_at(poly, z) for z in (z0, zk, zw))
+    floor = r0 - l0 > 1e-9
+    chamfers = l0 - lk > 1e-9 and rk - r0 > 1e-9
+    walls = abs(lw - lk) < 1e-9 and abs(rw - rk) < 1e-9
+    if not (floor and chamfers and walls):
+        raise MeshError("cgrid layout needs a floor, one bottom chamfer per side (both ending at the same "
+                        "height) and vertical side walls above them")
+    return z0, zk, zw
+
+
+def _cgrid_plan(poly, levels, bands, nx, ny, dim, length_m, cell_m) -> MeshPlan:
+    """Turn the rows plan into the cgrid plan (module docstring)."""
+    z0, zk, zb = _cgrid_shape(poly)
+    ik = min(range(len(levels)), key=lambda k: abs(levels[k] - zk))
+    if any(k < ik for k in bands):
+        raise MeshError("cgrid layout: a gauge on the bottom chamfer is not supported (use layout='rows')")
+    lv = [levels[0]] + list(levels[ik:])  # a fill-depth cut below zk is not needed (alpha is per cell)
+    bands = {k - (ik - 1) for k in bands}
+    kb = lv.index(zb)
+    # wall rows zk..zb: spacing hw so that the C-grid has ~(zb - z0)/cell layers, i.e. cells of
+    # about one cell size in the middle (the wall side is shorter by the chamfer height)
+    nj_target = max(1, int(round((zb - z0) / cell_m)))
+    hw = (zb - zk) / nj_target
+    nz = [0]
+    for k in range(1, len(lv) - 1):
+        h = lv[k + 1] - lv[k]
+        if k < kb:
+            nz.append(1 if k in bands else max(1, int(round(h / hw))))
+        else:
+            nz.append(1 if k in bands else max(1, int(round(h / cell_m))))
+    # cells along each bottom chamfer: the U (chamfer + floor + chamfer) gets nx cells of equal length
+    (l0, r0), (lk, rk) = x_extent_at(poly, z0), x_extent_at(poly, zk)
+    cl, cr = math.hypot(l0 - lk, zk - z0), math.hypot(rk - r0, zk - z0)
+    u = cl + (r0 - l0) + cr
+    n_l, n_r = max(1, int(round(nx * cl / u))), max(1, int(round(nx * cr / u)))
+    if nx - n_l - n_r < 1:
+        raise MeshError(f"cell size {cell_m} m is too coarse for the cgrid layout (no cell left on the floor)")
+    return MeshPlan(tuple(lv), tuple(nz), nx, ny, dim, length_m, cell_m, "cgrid", (n_l, n_r), kb)
 
 
 def block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
@@ -184,6 +280,8 @@ def block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
     larger y, which keeps every block right-handed (blockMesh refuses inside-out blocks).
     """
     poly = np.asarray(poly, dtype=float)
+    if mp.layout == "cgrid":
+        return _cgrid_block_mesh_dict(poly, mp)
     if mp.dim == 2:
         y_back, y_front = mp.cell_m / 2, -mp.cell_m / 2
     else:
@@ -231,3 +329,157 @@ def block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
         "boundary": boundary,
         "mergePatchPairs": [],
     }
+
+
+@dataclass(frozen=True)
+class _Block:
+    """One hex block in the x-z plane: straight edges, corners counter-clockwise from the lower
+    left (blockMesh v0..v3), ``ni`` cells along v0->v1 (uniform), node fractions ``eta`` along
+    v0->v3 (and v1->v2, identical), wall sides among "bottom", "right", "top", "left"."""
+
+    corners: tuple
+    ni: int
+    eta: tuple
+    walls: tuple
+
+    def nodes(self) -> np.ndarray:
+        """(nj + 1, ni + 1, 2) node positions: the bilinear map of (i / ni, eta_j), which is what
+        blockMesh makes of a straight-edged block whose opposite edges share one grading."""
+        p00, p10, p11, p01 = (np.asarray(c, float) for c in self.corners)
+        xi = np.arange(self.ni + 1)[None, :, None] / self.ni
+        et = np.asarray(self.eta, float)[:, None, None]
+        return (1 - xi) * (1 - et) * p00 + xi * (1 - et) * p10 + xi * et * p11 + (1 - xi) * et * p01
+
+
+def _blocks(poly: np.ndarray, mp: MeshPlan) -> list[_Block]:
+    """The layout's blocks in blockMeshDict order (= blockMesh's cell order, block by block)."""
+    out = []
+    lv = mp.levels_m
+    if mp.layout == "rows":
+        for k, n in enumerate(mp.nz):
+            a, b = lv[k], lv[k + 1]
+            (la, ra), (lb, rb) = x_extent_at(poly, a), x_extent_at(poly, b)
+            walls = ("left", "right") + (("bottom",) if k == 0 else ()) + (("top",) if k == len(mp.nz) - 1 else ())
+            out.append(_Block(((la, a), (ra, a), (rb, b), (lb, b)), mp.nx, tuple(np.arange(n + 1) / n), walls))
+        return out
+    kb = mp.k_cgrid
+    z0, zk, zb = lv[0], lv[1], lv[kb]
+    (l0, r0), (lk, rk), (lb, rb) = (x_extent_at(poly, z) for z in (z0, zk, zb))
+    n_l, n_r = mp.n_side
+    w = (rb - lb) / mp.nx
+    zw = mp.z_faces_m()
+    zw = zw[(zw >= zk - 1e-12) & (zw <= zb + 1e-12)]
+    eta = tuple((zw - zk) / (zb - zk))
+    yl, yr = (lb + n_l * w, zb), (rb - n_r * w, zb)
+    out += [
+        _Block(((lk, zk), (l0, z0), yl, (lb, zb)), n_l, eta, ("bottom", "left")),
+        _Block(((l0, z0), (r0, z0), yr, yl), mp.nx - n_l - n_r, eta, ("bottom",)),
+        _Block(((r0, z0), (rk, zk), (rb, zb), yr), n_r, eta, ("bottom", "right")),
+    ]
+    cuts = (0, n_l, mp.nx - n_r, mp.nx)
+    for k in range(kb, len(mp.nz)):
+        a, b, n = lv[k], lv[k + 1], mp.nz[k]
+        (la, ra), (lb_, rb_) = x_extent_at(poly, a), x_extent_at(poly, b)
+        wa, wb = (ra - la) / mp.nx, (rb_ - lb_) / mp.nx
+        for m in range(3):
+            i0, i1 = cuts[m], cuts[m + 1]
+            walls = (("left",) if m == 0 else ()) + (("right",) if m == 2 else ()) + (("top",) if k == len(mp.nz) - 1 else ())
+            out.append(_Block(((la + i0 * wa, a), (la + i1 * wa, a), (lb_ + i1 * wb, b), (lb_ + i0 * wb, b)),
+                              i1 - i0, tuple(np.arange(n + 1) / n), walls))
+    return out
+
+
+def _cgrid_block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
+    """blockMeshDict entries of the cgrid layout (same conventions as :func:`block_mesh_dict`)."""
+    if mp.dim == 2:
+        y_back, y_front = mp.cell_m / 2, -mp.cell_m / 2
+    else:
+        y_back, y_front = mp.length_m / 2, -mp.length_m / 2
+    blocks_2d = _blocks(poly, mp)
+    ids: dict = {}
+    verts: list[list[float]] = []
+
+    def vid(pt, plane):
+        key = (round(float(pt[0]), 10), round(float(pt[1]), 10))
+        if key not in ids:
+            ids[key] = len(verts)
+            verts.append([float(pt[0]), y_back, float(pt[1])])
+            verts.append([float(pt[0]), y_front, float(pt[1])])
+        return ids[key] + (0 if plane == "b" else 1)
+
+    # wall rows of the C-grid side edges: one multi-grading section per row (length and cell
+    # fractions, expansion 1), so the wall nodes are the plan's z_faces (gauge bands included)
+    kb = mp.k_cgrid
+    lv = mp.levels_m
+    nj = sum(mp.nz[1:kb])
+    spec = [[(lv[k + 1] - lv[k]) / (lv[kb] - lv[1]), mp.nz[k] / nj, 1] for k in range(1, kb)]
+    blocks, walls, front, back = [], [], [], []
+    for bi, blk in enumerate(blocks_2d):
+        c = blk.corners
+        v0, v1, v2, v3 = (vid(p, "b") for p in c)
+        v4, v5, v6, v7 = (vid(p, "f") for p in c)
+        nj_b = len(blk.eta) - 1
+        if bi < 3:
+            grading = ["edgeGrading", [1, 1, 1, 1, spec, spec, spec, spec, 1, 1, 1, 1]]
+        else:
+            grading = ["simpleGrading", [1, 1, 1]]
+        blocks += ["hex", [v0, v1, v2, v3, v4, v5, v6, v7], [blk.ni, nj_b, mp.ny], *grading]
+        side = {"bottom": [v0, v1, v5, v4], "top": [v3, v7, v6, v2], "left": [v0, v4, v7, v3],
+                "right": [v1, v2, v6, v5]}
+        walls += [side[wn] for wn in blk.walls]
+        back.append([v0, v3, v2, v1])
+        front.append([v4, v5, v6, v7])
+    side_type = "empty" if mp.dim == 2 else "wall"
+    return {
+        "scale": 1,
+        "vertices": verts,
+        "blocks": blocks,
+        "edges": [],
+        "boundary": [
+            ("walls", {"type": "wall", "faces": walls}),
+            ("front", {"type": side_type, "faces": front}),
+            ("back", {"type": side_type, "faces": back}),
+        ],
+        "mergePatchPairs": [],
+    }
+
+
+def cell_polygons(poly: np.ndarray, mp: MeshPlan) -> np.ndarray:
+    """(n, 4, 2) x-z corners of every cell of one y layer, in blockMesh's cell order per block
+    (x1 fastest, then x2); cells are straight-edged quadrilaterals (counter-clockwise)."""
+    out = []
+    for blk in _blocks(np.asarray(poly, float), mp):
+        nd = blk.nodes()
+        q = np.stack([nd[:-1, :-1], nd[:-1, 1:], nd[1:, 1:], nd[1:, :-1]], axis=2)  # (nj, ni, 4, 2)
+        out.append(q.reshape(-1, 4, 2))
+    return np.concatenate(out)
+
+
+def _area(p: np.ndarray) -> float:
+    x, z = p[:, 0], p[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
+
+
+def _below(p: np.ndarray, d: float) -> float:
+    """Area of the part of polygon ``p`` below z = d (Sutherland-Hodgman, one half-plane)."""
+    out = []
+    for i in range(len(p)):
+        a, b = p[i], p[(i + 1) % len(p)]
+        if a[1] <= d:
+            out.append(a)
+        if (a[1] <= d) != (b[1] <= d):
+            out.append(a + (d - a[1]) / (b[1] - a[1]) * (b - a))
+    return _area(np.array(out)) if len(out) >= 3 else 0.0
+
+
+def water_fraction(poly: np.ndarray, mp: MeshPlan, fill_depth_m: float) -> np.ndarray:
+    """Exact water volume fraction of every cell (blockMesh order, 2D or 3D) for a calm surface
+    at ``fill_depth_m``, for either layout. For ``rows`` it equals ``case.initial_alpha``."""
+    poly = np.asarray(poly, float)
+    out = []
+    for blk in _blocks(poly, mp):
+        nd = blk.nodes()
+        q = np.stack([nd[:-1, :-1], nd[:-1, 1:], nd[1:, 1:], nd[1:, :-1]], axis=2).reshape(-1, 4, 2)
+        f = np.array([min(1.0, _below(c, fill_depth_m) / _area(c)) for c in q])
+        out.append(np.tile(f, mp.ny))  # blockMesh: x1 fastest, then x2, then x3 (y)
+    return np.concatenate(out)

@@ -84,6 +84,127 @@ def test_initial_alpha_holds_the_calm_water_volume(name):
     assert water == pytest.approx(sc.water_area_m2(), rel=1e-12)
 
 
+def _plan(sc, cell, layout, **kw):
+    return omesh.plan(sc.section_polygon(), cell, fill_depth_m=sc.fill_depth_m,
+                      gauges_xz=[(g.x_m, g.z_m) for g in sc.gauges], layout=layout, **kw)
+
+
+def _centroid(q):
+    x, z = q[:, 0], q[:, 1]
+    x1, z1 = np.roll(x, -1), np.roll(z, -1)
+    c = x * z1 - x1 * z
+    a = c.sum() / 2
+    return np.array([((x + x1) * c).sum() / (6 * a), ((z + z1) * c).sum() / (6 * a)])
+
+
+def _non_orthogonality_deg(quads):
+    """checkMesh's non-orthogonality of every internal face of a 2D quad mesh: the angle between
+    the face normal and the owner->neighbour centroid vector (v1912 primitiveMeshTools)."""
+    cen = np.array([_centroid(q) for q in quads])
+    edges = {}
+    for c, q in enumerate(quads):
+        for k in range(4):
+            a, b = q[k], q[(k + 1) % 4]
+            key = tuple(sorted([tuple(np.round(a, 9)), tuple(np.round(b, 9))]))
+            edges.setdefault(key, []).append((c, a, b))
+    out = []
+    for (c0, a, b), *rest in edges.values():
+        if not rest:
+            continue  # boundary face
+        assert len(rest) == 1, "conforming mesh: an edge has at most two cells"
+        c1 = rest[0][0]
+        t = b - a
+        nrm = np.array([t[1], -t[0]]) / np.linalg.norm(t)
+        d = (cen[c1] - cen[c0]) / np.linalg.norm(cen[c1] - cen[c0])
+        out.append((math.degrees(math.acos(min(1.0, abs(float(nrm @ d))))), 0.5 * (a[1] + b[1])))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+def test_cgrid_layout_has_no_sheared_knuckle_cells(name):
+    """The regression behind the roll divergence (package docstring, item 2): the fanned rows put
+    63 deg non-orthogonal faces along the 1:2 bottom chamfer. The C-grid's worst bottom faces are
+    at the chamfer/wall knuckle, whose 116.6 deg corner sits in one cell: 116.6 - 90 = 26.6 deg is
+    the least a one-cell corner there can have (bound 27). Above the wall top the layout keeps the
+    fanned rows of the 45 deg top chamfer, whose lines run parallel to it: 45 deg (bound 45.5)."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    for layout, bottom_max in (("cgrid", 27.0), ("rows", None)):
+        mp = _plan(sc, 0.004, layout)
+        no = _non_orthogonality_deg(omesh.cell_polygons(poly, mp))
+        bottom = no[no[:, 1] < 0.16 - 1e-6, 0]  # faces below the wall top (z = 0.16 m)
+        if bottom_max is None:
+            assert bottom.max() > 60.0  # the old layout's defect, measured the same way
+        else:
+            assert bottom.max() < bottom_max, bottom.max()
+            assert no[:, 0].max() < 45.5, no[:, 0].max()
+
+
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+@pytest.mark.parametrize("cell", [0.006, 0.004, 0.003])
+def test_cgrid_plan_keeps_gauge_faces_counts_and_water(name, cell):
+    """What case.py and run.py rely on, for the cgrid layout: n_cells = nx * sum(nz) * ny, every
+    vertex height in z_faces_m, each gauge on a non-horizontal wall at the centre of one wall
+    face of the real cells, and an exact calm-water volume from water_fraction."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    mp = _plan(sc, cell, "cgrid")
+    quads = omesh.cell_polygons(poly, mp)
+    assert len(quads) == mp.n_cells == mp.nx * sum(mp.nz) * mp.ny
+    zf = mp.z_faces_m()
+    for z in poly[:, 1]:
+        assert np.min(np.abs(zf - z)) < 1e-12
+    # wall faces of the real cells (edges on the polygon boundary)
+    wall = []
+    for q in quads:
+        for k in range(4):
+            a, b = q[k], q[(k + 1) % 4]
+            m = 0.5 * (a + b)
+            if omesh._on_sloped_edge(poly, m[0], m[1], tol=1e-9) or abs(m[1] - poly[:, 1].min()) < 1e-12 \
+                    or abs(m[1] - poly[:, 1].max()) < 1e-12:
+                wall.append(m)
+    wall = np.array(wall)
+    for g in sc.gauges:
+        if omesh._on_sloped_edge(poly, g.x_m, g.z_m):
+            assert np.min(np.hypot(wall[:, 0] - g.x_m, wall[:, 1] - g.z_m)) < 1e-9, g.name
+    # cells are at least 0.3 cell high along the walls and never inverted
+    assert np.min(np.diff(zf[zf >= 0.04 - 1e-12])) >= 0.3 * cell - 1e-12
+    dg1, dg2 = quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1]
+    areas = 0.5 * (dg1[:, 0] * dg2[:, 1] - dg1[:, 1] * dg2[:, 0])  # signed: > 0 counter-clockwise
+    assert areas.min() > 0.1 * cell ** 2
+    assert areas.sum() == pytest.approx(abs(_poly_area(poly)), rel=1e-12)
+    alpha = omesh.water_fraction(poly, mp, sc.fill_depth_m)
+    assert alpha.min() >= 0 and alpha.max() <= 1
+    assert float(np.dot(alpha, areas)) == pytest.approx(sc.water_area_m2(), rel=1e-12)
+
+
+def _poly_area(p):
+    x, z = p[:, 0], p[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1)))
+
+
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+def test_water_fraction_equals_initial_alpha_for_rows(name):
+    """mesh.water_fraction (either layout) is case.initial_alpha for the rows layout, 2D and 3D."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    for dim in (2, 3):
+        mp = _plan(sc, 0.01 if dim == 3 else 0.004, "rows", dim=dim, length_m=sc.tank.length_m)
+        a = ocase.initial_alpha(poly, mp, sc.fill_depth_m)
+        assert np.abs(omesh.water_fraction(poly, mp, sc.fill_depth_m) - a).max() < 1e-12
+
+
+def test_cgrid_refuses_sections_it_cannot_mesh():
+    box = np.array([[-0.1, 0.0], [0.1, 0.0], [0.1, 0.2], [-0.1, 0.2]])
+    with pytest.raises(omesh.MeshError, match="cgrid layout needs"):
+        omesh.plan(box, 0.01, layout="cgrid")
+    with pytest.raises(omesh.MeshError, match="layout must be"):
+        omesh.plan(box, 0.01, layout="ogrid")
+    sc = _scene("p25-rest")
+    with pytest.raises(omesh.MeshError, match="bottom chamfer"):
+        omesh.plan(sc.section_polygon(), 0.004, gauges_xz=[(0.11, 0.02)], layout="cgrid")
+
+
 @pytest.mark.parametrize("name", ["p25-sway-1.08hz-6.52mm", "p50-roll-1.30hz-8.66deg"])
 def test_case_files_are_well_formed(tmp_path, name):
     sc = _scene(name).with_overrides(end_time_s=2.0)
@@ -235,6 +356,39 @@ def test_blockmesh_and_checkmesh_pass(tmp_path, name):
     d = sc.fill_depth_m
     h = 0.004
     assert np.all(alpha[cz < d - h] == 1.0) and np.all(alpha[cz > d + h] == 0.0)
+
+
+@needs_of
+@pytest.mark.parametrize("name,dim,cell", [("p25-rest", 2, 0.004), ("p50-rest", 2, 0.004), ("p25-rest", 3, 0.01)])
+def test_cgrid_blockmesh_is_what_mesh_py_computes_and_passes_checkmesh(tmp_path, name, dim, cell):
+    """blockMesh on the cgrid dict: the cells are cell_polygons (so water_fraction is exact for the
+    real mesh), and checkMesh passes every check with max non-orthogonality 44.6 deg (the top
+    chamfer; old layout 63 deg) and max skewness 1.9 (old 4.3, failed): bounds 45.5 and 2.5."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    c = tmp_path / "c"
+    oc.write_case(sc, c, cell_m=cell, end_time_s=0.1, dim=dim)
+    mp = _plan(sc, cell, "cgrid", dim=dim, length_m=sc.tank.length_m)
+    bmd = omesh.block_mesh_dict(poly, mp)
+    bmd["scale"] = 1000.0
+    ocase._foam(c / "system/blockMeshDict", "dictionary", "blockMeshDict", bmd, "system")
+    env = orun.foam_env()
+    subprocess.run(["blockMesh"], cwd=c, env=env, capture_output=True, check=True)
+    txt = subprocess.run(["checkMesh"], cwd=c, env=env, capture_output=True, text=True, check=True).stdout
+    assert int(re.search(r"cells:\s+(\d+)", txt).group(1)) == mp.n_cells
+    assert "Mesh OK." in txt and "defaultFaces" not in (c / "constant/polyMesh/boundary").read_text()
+    assert float(re.search(r"non-orthogonality Max: (\S+)", txt).group(1)) < 45.5
+    assert float(re.search(r"Max skewness = (\S+)", txt).group(1)) < 2.5
+    subprocess.run(["postProcess", "-func", "writeCellCentres", "-time", "0"], cwd=c, env=env,
+                   capture_output=True, check=True)
+    got = np.stack([np.asarray(FoamFieldFile(c / f"0/C{a}").internal_field) / 1000.0 for a in "xz"], axis=1)
+    cen = np.array([_centroid(q) for q in omesh.cell_polygons(poly, mp)])
+    # blockMesh order: block by block, x1 fastest, then x2, then y
+    blocks = omesh._blocks(poly, mp)
+    sizes = [b.ni * (len(b.eta) - 1) for b in blocks]
+    parts = np.split(cen, np.cumsum(sizes)[:-1])
+    expect = np.concatenate([np.tile(p, (mp.ny, 1)) for p in parts])
+    assert np.abs(got - expect).max() < 1e-9
 
 
 @needs_of

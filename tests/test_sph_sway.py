@@ -6,8 +6,13 @@ Signal: horizontal centre of mass of the fluid, x_cm(t), sampled every 10 ms for
 (after the pulse), fitted with a damped sinusoid (initial guess from the zero-padded FFT peak).
 x_cm is an integral of the first mode and robust at coarse dp, where the P1 gauge (7.5 mm below
 the surface, 1.5 h off the wall) is intermittently dry.
-Resolution: dp = 4 mm (13 particles over the 52.5 mm depth), coefsound 20 (c0 = 14 m/s, Ma < 0.02
-here); minutes on 2 CPU cores, hence slow.
+Resolution: dp = 4 mm (13 particles over the 52.5 mm depth) with the paper's coefsound 60
+(Table 3); ~18 min on 2 shared CPU cores, hence slow.
+
+Measured here (dp 4 mm, DBC, 2D, CPU), error vs 1.1001 Hz: coefsound 20 +5.04 % (also +5.03 % at
+dp 3 mm), 40 +3.32 %, 60 +0.47 %; mDBC walls at coefsound 20 +3.89 %. The error follows the sound
+speed, not dp. A likely cause, not measured: the DBC wall gap, which widens with a softer
+equation of state (a narrower effective tank rings higher). Hence the paper's coefsound here.
 """
 import numpy as np
 import pytest
@@ -47,7 +52,7 @@ def test_response_frequency_estimator():
     assert abs(response_frequency(t, p) - 1.1) < 0.0055
 
 
-def free_sloshing_frequency(device=None, dp=0.004, coefsound=20.0):
+def free_sloshing_frequency(device=None, dp=0.004, coefsound=60.0):
     scene = sloshing.scene.load("p25-sway-pulse")
     cfg = sph.RunConfig(dim=2, dp=dp, coefsound=coefsound, device=device, progress=False)
     s = sph.make_solver(scene, cfg)
@@ -80,7 +85,7 @@ if __name__ == "__main__":      # e.g. on the GPU machine: python tests/test_sph
 
     dev = sys.argv[1] if len(sys.argv) > 1 else None
     dp = float(sys.argv[2]) if len(sys.argv) > 2 else 0.004
-    cs = float(sys.argv[3]) if len(sys.argv) > 3 else 20.0
+    cs = float(sys.argv[3]) if len(sys.argv) > 3 else 60.0
     f, f_nat, summary = free_sloshing_frequency(dev, dp, cs)
     print(f"free-sloshing frequency {f:.4f} Hz vs natural {f_nat:.4f} Hz: {100 * (f - f_nat) / f_nat:+.2f} % "
           f"(dp {dp} m, coefsound {cs}); {summary}")
