@@ -18,9 +18,16 @@ if [ ! -d /tmp/site/warp ]; then
   mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
 fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
-lanes2=$(cat /tmp/best_lanes_2d 2>/dev/null || echo 16)
-lanes3=$(cat /tmp/best_lanes_3d 2>/dev/null || echo 32)
+lanes2=$(cat /tmp/best_lanes_2d 2>/dev/null || echo 1)
+lanes3=$(cat /tmp/best_lanes_3d 2>/dev/null || echo 1)
 case $phase in
+quick)     # a short session: device agreement, 2D lane widths at the paper resolution, 3D at 2.15 M
+  timeout 90 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l16.npz 16 2>&1 | f | tail -3
+  timeout 150 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16,32 --steps 3000 --reps 10 \
+      --out $OUT/profile_2d.json 2>&1 | f
+  timeout 200 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,32 --steps 60 --reps 2 \
+      --out $OUT/profile_3d.json 2>&1 | f
+  ;;
 profile)   # device agreement + per-stage profile and lane-width choice, 2D paper resolution and 3D 2 M
   for ln in 1 16; do timeout 120 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l$ln.npz $ln 2>&1 | f | tail -3; done
   timeout 240 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,4,8,16,32 \

@@ -53,7 +53,7 @@ class RunConfig:
     max_neighbours: int | None = None  # None -> estimated from lattice density
     lanes: int | None = None         # threads per particle in the interaction pass: 1 = one thread per particle,
                                      # > 1 = one block of `lanes` threads per particle (tile reductions);
-                                     # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_lanes.py)
+                                     # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_profile.py)
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
     # --- run control / blow-up detection ---
     steps_per_graph: int = 100       # CUDA graph: steps captured per graph launch
@@ -95,6 +95,8 @@ class RunConfig:
 # Solver kernel / material constants of the water phase (single phase now; an air phase slots
 # in as material 1 with its own rho0, c0, EOS eq. 13 parameters).
 MAT_WATER = 0
-LANES_CUDA = {2: 16, 3: 32}      # default lanes per particle on CUDA, by dimension
+# default lanes per particle on CUDA, by dimension: the thread-per-particle kernel until the tiled one
+# has been timed on a GPU (benchmarks/sph_profile.py); --lanes N opts in
+LANES_CUDA = {2: 1, 3: 1}
 KIND_FLUID = 0
 KIND_BOUND = 1
