@@ -89,10 +89,13 @@ is NOT yet:
    (``CaseSettings.non_orth_limiter`` = 0.33 / 0) still diverged, at 12.06 s and 11.98 s,
    and changed the roll response a lot (interface speed at 7-9 s ~0.9 m/s corrected, ~0.2
    limited, ~0.13 uncorrected), so the option stays off by default (1 = ``corrected``).
-   The roll cases are NOT robust yet at 4 mm; the runner now stops them within seconds with
-   a clear error. Next step: a block layout without the 63 deg sheared cells at the bottom
-   chamfer (e.g. an O-grid-like split of the chamfer rows; mesh.py's fanned rows carry the
-   gauge bands and the exact initial alpha, so this is a mesh.py change).
+   With the default ``rows`` layout the roll cases are NOT robust at 4 mm; the runner stops
+   them within seconds with a clear error. 3. The opt-in C-grid layout
+   (``CaseSettings.mesh_layout = "cgrid"``, mesh.py) has no sheared knuckle cells (checkMesh
+   max non-orthogonality below the wall top 26 deg instead of 63) and ran the p25 roll through
+   35 s at 4 mm; its price is a spurious flow at rest (P1 up to 11 % of rho g depth) because
+   the calm surface cuts tilted cells (TIMINGS.md, Run D). The paper campaign uses it for
+   the roll references only.
 
 ``run_case`` also has a divergence watchdog (``run.py``): a deltaT below 1e-8 s, a Courant
 blow-up (> 100) or a stalled time kills the solver at once with a one-line

@@ -76,6 +76,10 @@ class CaseSettings:
     # damBreak tutorial's "Gauss linearUpwind grad(U)" pumps spurious air velocity in violent
     # sloshing until deltaT collapses (package docstring, "Robustness")
     div_rho_phi_u: str = "Gauss vanLeerV"
+    # block layout of the section (openfoam_cases.mesh): "rows" (default; quiet at rest) or "cgrid"
+    # (no sheared cells at the bottom-chamfer knuckle: the 8.66 deg roll runs 35 s at 4 mm, but the
+    # calm surface cuts tilted cells, |P1| ~ 11 % of rho g depth at rest; TIMINGS.md, Run D)
+    mesh_layout: str = "rows"
     # non-orthogonal correction limiter of the laplacian and snGrad schemes (1 = "corrected",
     # 0 = "uncorrected", else "limited corrected psi"). 0.33 delays but does not cure the roll
     # divergence and changes the roll response a lot, so the default stays 1 (package docstring)
@@ -213,7 +217,7 @@ def write_case(scene: Scene, case_dir: str | Path, settings: CaseSettings | None
             raise CaseError(f"gauge {g.name} at y={g.y_m} m is outside the tank length {scene.tank.length_m} m")
     mp = omesh.plan(
         poly, s.cell_m, fill_depth_m=d, gauges_xz=[(g.x_m, g.z_m) for g in scene.gauges], dim=s.dim,
-        length_m=scene.tank.length_m,
+        length_m=scene.tank.length_m, layout=s.mesh_layout,
     )
     g_m_s2 = float(scene.gravity_m_s2)
     rho_w, rho_a = scene.water.density_kg_m3, scene.air.density_kg_m3
@@ -372,7 +376,7 @@ def write_case(scene: Scene, case_dir: str | Path, settings: CaseSettings | None
         b = {"walls": wall}
         b['"(front|back)"'] = side if side else wall
         return b
-    alpha = initial_alpha(poly, mp, d)
+    alpha = initial_alpha(poly, mp, d) if s.mesh_layout == "rows" else omesh.water_fraction(poly, mp, d)
     _field(case / "0/alpha.water", "volScalarField", "alpha.water", DimensionSet(), alpha,
            bnd({"type": "zeroGradient"}))
     _field(case / "0/U", "volVectorField", "U", DimensionSet(length=1, time=-1), [0.0, 0.0, 0.0],

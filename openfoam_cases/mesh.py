@@ -60,8 +60,15 @@ bottom), so the calm surface cuts cells and ``case.initial_alpha`` (one value pe
 wrong for it. :func:`water_fraction` gives the exact per-cell fraction for either layout (it
 equals ``initial_alpha`` for ``"rows"``; cells are the bilinear images of the block grading,
 which is what blockMesh makes of straight-edged blocks: :func:`cell_polygons`, checked against
-``writeCellCentres`` in the tests). Using the cgrid in runs therefore needs ``case.py`` to call
-``plan(..., layout="cgrid")`` and ``water_fraction`` instead of ``initial_alpha``.
+``writeCellCentres`` in the tests). ``case.write_case(..., mesh_layout="cgrid")`` uses it, with
+``water_fraction`` as the initial alpha.
+
+Trade-off (``TIMINGS.md``, Run D): the cgrid runs the p25 roll through 35 s at 4 mm (the rows
+layout diverges at 10-12 s), but the calm surface now cuts tilted cells, which gives interFoam a
+spurious flow at rest (P1 up to 7.8 Pa, 11 % of rho g depth, at 4 mm; rows: 2.5e-4 Pa), and
+the near-resonant p25 sway came out larger (P1 mean peak 424 vs 367 Pa). A horizontal grid
+line at the fill depth is impossible in this topology without ~1 mm wall cells for p25 (all
+C-grid layers below it would have to fit between the knuckle and the surface at the wall).
 """
 
 from __future__ import annotations

@@ -205,6 +205,21 @@ def test_cgrid_refuses_sections_it_cannot_mesh():
         omesh.plan(sc.section_polygon(), 0.004, gauges_xz=[(0.11, 0.02)], layout="cgrid")
 
 
+def test_case_with_cgrid_layout_writes_its_exact_water_fraction(tmp_path):
+    # the opt-in C-grid layout (CaseSettings.mesh_layout): blockMeshDict of that layout and, as the initial
+    # alpha, mesh.water_fraction (exact per cell; row-wise initial_alpha would be wrong on tilted cells)
+    sc = _scene("p25-roll-1.04hz-8.66deg").with_overrides(end_time_s=1.0)
+    meta = oc.write_case(sc, tmp_path / "c", cell_m=0.006, mesh_layout="cgrid")
+    poly = sc.section_polygon()
+    mp = omesh.plan(poly, 0.006, fill_depth_m=sc.fill_depth_m, gauges_xz=[(g.x_m, g.z_m) for g in sc.gauges],
+                    layout="cgrid")
+    alpha = np.asarray(FoamFieldFile(tmp_path / "c/0/alpha.water").internal_field, float)
+    np.testing.assert_allclose(alpha, omesh.water_fraction(poly, mp, sc.fill_depth_m), atol=1e-12)
+    assert meta["settings"]["mesh_layout"] == "cgrid"
+    with pytest.raises(Exception, match="layout"):
+        oc.write_case(sc, tmp_path / "d", cell_m=0.006, mesh_layout="hex")
+
+
 @pytest.mark.parametrize("name", ["p25-sway-1.08hz-6.52mm", "p50-roll-1.30hz-8.66deg"])
 def test_case_files_are_well_formed(tmp_path, name):
     sc = _scene(name).with_overrides(end_time_s=2.0)

@@ -35,9 +35,11 @@ campaigns:
       p25-sway-of-2mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002}
       p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
-      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002}
+      # roll: the C-grid block layout (openfoam_cases/TIMINGS.md, Run D): the default rows layout diverged
+      # at 4 mm after 10-12 s, the C-grid ran the 35 s p25 roll at 4 mm; 2 mm not run yet
+      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002, options: {mesh_layout: cgrid}}
       p50-sway-of-2mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.002}
-      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002}
+      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002, options: {mesh_layout: cgrid}}
       # Table 4 dp-convergence set (3D in the paper; 2D here and 3D on a GPU)
       p25-sway-sph2d-4.0mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0040}
       p25-sway-sph2d-3.2mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0032}
