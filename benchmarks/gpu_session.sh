@@ -21,6 +21,11 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/
 lanes2=$(cat /tmp/best_lanes_2d 2>/dev/null || echo 1)
 lanes3=$(cat /tmp/best_lanes_3d 2>/dev/null || echo 1)
 case $phase in
+mini)      # the least useful session: 2D lane widths at the paper resolution, CUDA vs CPU answers
+  timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l16.npz 16 2>&1 | f | tail -3
+  timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16 --steps 2000 --reps 10 \
+      --out $OUT/profile_2d.json 2>&1 | f
+  ;;
 quick)     # a short session: device agreement, 2D lane widths at the paper resolution, 3D at 2.15 M
   timeout 90 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l16.npz 16 2>&1 | f | tail -3
   timeout 150 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16,32 --steps 3000 --reps 10 \
