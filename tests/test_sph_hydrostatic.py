@@ -35,8 +35,10 @@ def rest_run(device=None, dp=RES["dp"], coefsound=RES["coefsound"], settle=RES["
     return means / p_hs, p_hs, s.summary()
 
 
-def test_rest_hydrostatic_p1():
-    rel, p_hs, summary = rest_run()
+# measured here (CPU, dp 5 mm, coefsound 20): DBC +0.57 ... +1.47 %, mDBC -0.03 ... +0.51 % per window
+@pytest.mark.parametrize("boundary", ["dbc", "mdbc"])
+def test_rest_hydrostatic_p1(boundary):
+    rel, p_hs, summary = rest_run(boundary=boundary)
     print(f"P1 hydrodynamic / (rho g d) per 0.2 s window: {np.round(100 * rel, 2)} %  (rho g d = {p_hs:.1f} Pa; {summary})")
     assert np.all(np.abs(rel) < 0.02)                 # issue #3: +-2 % of rho g d
     assert abs(rel[-1] - rel[0]) < 0.01               # no drift over the 2 s record

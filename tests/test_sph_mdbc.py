@@ -88,15 +88,4 @@ def test_boundary_fit_reproduces_a_linear_density_field(dim):
     assert err.max() < 5e-3, err.max()
 
 
-def test_mdbc_run_at_rest_is_hydrostatic():
-    # a tank at rest with mDBC walls stays in hydrostatic balance: pressure at a submerged wall gauge
-    # within 2 % of rho g depth after settling (same physics tolerance as the DBC test)
-    case = sph.box_case("box", 0.2, 0.12, 0.2, 0.1, end_time=0.6,
-                        gauges=[sph.geometry.GaugeSpec("P", (0.1, 0.0, 0.03), (-1.0, 0.0), 1000 * 9.81 * 0.07)])
-    s = sph.Solver(case, sph.RunConfig(dim=2, dp=0.004, coefsound=20.0, device="cpu", progress=False,
-                                       boundary="mdbc"))
-    s.run()
-    t, p = s.gauge_series()
-    late = p[t > 0.3, 0]
-    phs = 1000 * 9.81 * 0.07
-    assert abs(late.mean() - phs) < 0.02 * phs, (late.mean(), phs)
+# the mDBC tank at rest (p50-rest, +-2 % of rho g d at P1): tests/test_sph_hydrostatic.py
