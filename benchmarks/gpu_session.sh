@@ -18,43 +18,40 @@ if [ ! -d /tmp/site/warp ]; then
   mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
 fi
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
-lanes2=$(cat /tmp/best_lanes_2d 2>/dev/null || echo 1)
-lanes3=$(cat /tmp/best_lanes_3d 2>/dev/null || echo 1)
+# lane_check DIM DP LANES STEPS REPS: time the interaction's lane widths, keep the fastest in /tmp/best_lanes_<DIM>d
+lane_check() {
+  timeout ${LANE_TIMEOUT:-200} python3 benchmarks/sph_profile.py --device cuda --dim $1 --dp $2 --lanes $3 --steps $4 \
+      --reps $5 --out $OUT/profile_$1d.json 2>&1 | f
+  python3 benchmarks/pick_lanes.py $OUT/profile_$1d.json > /tmp/best_lanes_$1d
+  echo "$1D lanes: $(cat /tmp/best_lanes_$1d)"
+}
+# device_check LANES...: CUDA answers of the small dam break (compare here with `device_compare.py compare`)
+device_check() {
+  for ln in "$@"; do timeout 90 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l$ln.npz $ln 2>&1 | f | tail -3; done
+}
 case $phase in
-mini)      # the least useful session: 2D lane widths at the paper resolution, CUDA vs CPU answers
-  timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l16.npz 16 2>&1 | f | tail -3
-  timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16 --steps 2000 --reps 10 \
-      --out $OUT/profile_2d.json 2>&1 | f
+mini)      # the least useful session: CUDA vs CPU answers, 2D lane widths at the paper resolution
+  device_check 16
+  lane_check 2 0.8e-3 1,16 2000 10
   ;;
-quick)     # a short session: device agreement, 2D lane widths at the paper resolution, 3D at 2.15 M
-  timeout 90 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l16.npz 16 2>&1 | f | tail -3
-  timeout 150 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16,32 --steps 3000 --reps 10 \
-      --out $OUT/profile_2d.json 2>&1 | f
-  timeout 200 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,32 --steps 60 --reps 2 \
-      --out $OUT/profile_3d.json 2>&1 | f
+quick)     # a short session: mini, then the 3D lane widths at 2.15 M particles
+  device_check 16
+  lane_check 2 0.8e-3 1,16,32 3000 10
+  lane_check 3 1.6e-3 1,32 60 2
   ;;
-profile)   # device agreement + per-stage profile and lane-width choice, 2D paper resolution and 3D 2 M
-  for ln in 1 16; do timeout 120 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l$ln.npz $ln 2>&1 | f | tail -3; done
-  timeout 240 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,4,8,16,32 \
-      --out $OUT/profile_2d.json 2>&1 | f
-  timeout 300 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,8,16,32,64 --steps 150 --reps 5 \
-      --out $OUT/profile_3d.json 2>&1 | f
-  python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
+profile)   # the full picture: both kernels' answers, per-stage profiles 2D and 3D, mDBC cost, free decay at dp 2 mm
+  device_check 1 16
+  lane_check 2 0.8e-3 1,4,8,16,32 2000 50
+  lane_check 3 1.6e-3 1,8,16,32,64 150 5
   timeout 60 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes $(cat /tmp/best_lanes_2d) --boundary mdbc \
       --out $OUT/profile_2d_mdbc.json 2>&1 | f
-  timeout 120 python3 tests/test_sph_sway.py cuda 0.002 20 2>&1 | f | tail -2 | tee $OUT/free_decay.log
-  python3 benchmarks/pick_lanes.py $OUT/profile_3d.json > /tmp/best_lanes_3d
-  echo "best lanes: 2D $(cat /tmp/best_lanes_2d), 3D $(cat /tmp/best_lanes_3d)"
+  timeout 120 python3 tests/test_sph_sway.py cuda 0.002 2>&1 | f | tail -2 | tee $OUT/free_decay.log
   ;;
-paper)     # quick 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
+paper)     # 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
            # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
   t0=$SECONDS
-  if [ ! -f /tmp/best_lanes_2d ]; then
-    timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 2 --dp 0.8e-3 --lanes 1,16 --steps 1500 --reps 10 \
-        --out $OUT/profile_2d.json 2>&1 | f
-    python3 benchmarks/pick_lanes.py $OUT/profile_2d.json > /tmp/best_lanes_2d
-  fi
-  lanes2=$(cat /tmp/best_lanes_2d); echo "2D lanes: $lanes2"
+  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,16 1500 10
+  lanes2=$(cat /tmp/best_lanes_2d)
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
   budget=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 45 ))
   timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget $budget \
@@ -62,13 +59,9 @@ paper)     # quick 2D lane-width check (if not done), then the 2D paper run (35 
   [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
   ;;
 sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
-  if [ ! -f /tmp/best_lanes_3d ]; then
-    timeout 200 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes 1,32 --steps 100 --reps 3 \
-        --out $OUT/profile_3d.json 2>&1 | f
-    python3 benchmarks/pick_lanes.py $OUT/profile_3d.json > /tmp/best_lanes_3d
-  fi
-  lanes3=$(cat /tmp/best_lanes_3d); echo "3D lanes: $lanes3"
-  timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda --lanes2d $lanes2 --lanes3d $lanes3 \
+  [ -f /tmp/best_lanes_3d ] || lane_check 3 1.6e-3 1,32 100 3
+  timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda \
+      --lanes2d $(cat /tmp/best_lanes_2d 2>/dev/null || echo 1) --lanes3d $(cat /tmp/best_lanes_3d) \
       --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   ;;
 esac

@@ -53,8 +53,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc"):
     before = s.steps_done()
     wall = s.run_steps(steps)
     done = s.steps_done() - before
-    st, m = s.state, s.model
-    common = [m.params, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
+    st = s.state
     dev = s.device
     stages = {
         "list_rebuild (HashGrid.build + build_lists)": s._rebuild,
@@ -62,9 +61,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc"):
         "interact (no dt bound)": lambda: s._interact(0),
         "single-thread kernel (advance_time)": lambda: wp.launch(_int.advance_time, 1, inputs=[st.time, st.dt, st.step],
                                                     device=dev),
-        "predictor": lambda: wp.launch(_int.predictor, s.n, inputs=common + [st.acc, st.drho],
-                                       outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0],
-                                       device=dev),
+        "predictor": s._predictor,
         "gauges": s._sample_gauges,
     }
     if boundary == "mdbc":

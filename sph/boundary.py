@@ -119,4 +119,4 @@ def mdbc_density(prm: Params, mo: Motion, grid: wp.uint64, time: wp.array(dtype=
     elif A[0, 0] > 0.0:
         r = rho_ref + rhs[0] / A[0, 0]
     rho[i] = r
-    prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
+    prs[i] = tait_pressure(r, rho_ref, mat_b[m], mat_gamma[m])

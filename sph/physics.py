@@ -110,6 +110,25 @@ def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: 
 
 
 @wp.func
+def neighbour_sums(prm: Params, i: int, first: int, stride: int,
+                   pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
+                   prs: wp.array(dtype=float), mass: wp.array(dtype=float), kind: wp.array(dtype=int),
+                   mat: wp.array(dtype=int), mat_rho0: wp.array(dtype=float), mat_c0: wp.array(dtype=float),
+                   mat_b: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
+                   nbr: wp.array(dtype=int), nbr_count: wp.array(dtype=int), want_shift: int):
+    """pair_sums over list entries first, first + stride, ... of particle i."""
+    m = mat[i]
+    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
+    c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
+    fluid_i = kind[i] == 0
+    s = PairSums()
+    for k in range(first, nbr_count[i], stride):
+        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
+                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
+    return s
+
+
+@wp.func
 def particle_rates(prm: Params, i: int, s: PairSums, fluid_i: bool, rhoi: float, rho0i: float, c0i: float,
                    gammai: float, want_dt: int, want_shift: int,
                    acc: wp.array(dtype=wp.vec3), drho: wp.array(dtype=float), shift: wp.array(dtype=wp.vec3),
@@ -164,15 +183,10 @@ def interact(
 ):
     """One thread per particle (lanes = 1): its whole neighbour list in one loop."""
     i = wp.tid()
+    s = neighbour_sums(prm, i, 0, 1, pos, vel, rho, prs, mass, kind, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
+                       nbr, nbr_count, want_shift)
     m = mat[i]
-    fluid_i = kind[i] == 0
-    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
-    c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
-    s = PairSums()
-    for k in range(nbr_count[i]):
-        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
-                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
-    particle_rates(prm, i, s, fluid_i, rhoi, rho0i, c0i, gammai, want_dt, want_shift,
+    particle_rates(prm, i, s, kind[i] == 0, rho[i], mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
                    acc, drho, shift, dt_min)
 
 
@@ -202,15 +216,8 @@ def interact_tiled(
     """One block per particle (launch_tiled, block_dim = lanes): lane l takes list entries l, l + L, ...;
     the partial sums are combined with tile reductions. On the CPU the block is one lane wide."""
     i, lane = wp.tid()
-    lanes = wp.block_dim()
-    m = mat[i]
-    fluid_i = kind[i] == 0
-    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
-    c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
-    s = PairSums()
-    for k in range(lane, nbr_count[i], lanes):
-        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
-                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
+    s = neighbour_sums(prm, i, lane, wp.block_dim(), pos, vel, rho, prs, mass, kind, mat, mat_rho0, mat_c0,
+                       mat_b, mat_gamma, nbr, nbr_count, want_shift)
     part = vec10(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
                  s.near_bound)
     tot = wp.tile_sum(wp.tile(part, preserve_type=True))[0]
@@ -225,5 +232,6 @@ def interact_tiled(
         t.divr = tot[8]
         t.near_bound = tot[9]
         t.visc_max = vmax
-        particle_rates(prm, i, t, fluid_i, rhoi, rho0i, c0i, gammai, want_dt, want_shift,
-                       acc, drho, shift, dt_min)
+        m = mat[i]
+        particle_rates(prm, i, t, kind[i] == 0, rho[i], mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt,
+                       want_shift, acc, drho, shift, dt_min)

@@ -11,6 +11,7 @@ device) for memory locality.
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time as _time
 
@@ -219,6 +220,15 @@ class Solver:
         else:
             wp.launch(_phys.interact, self.n, **args)
 
+    def _integrator_inputs(self):
+        st, m = self.state, self.model
+        return [m.params, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
+
+    def _predictor(self):
+        st = self.state
+        wp.launch(_int.predictor, self.n, inputs=self._integrator_inputs() + [st.acc, st.drho],
+                  outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0], device=self.device)
+
     def _boundary_density(self, dt_fraction):
         """mDBC: boundary density from the ghost nodes at t + dt_fraction dt (DBC: nothing to do)."""
         if self.cfg.boundary != "mdbc":
@@ -252,14 +262,12 @@ class Solver:
         self._interact(1)
         wp.launch(_int.finalize_dt, 1, inputs=[prm, st.dt_min, st.time],
                   outputs=[st.dt, st.step, st.err, st.err_pos, st.err_time], device=dev)
-        common = [prm, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
-        wp.launch(_int.predictor, self.n, inputs=common + [st.acc, st.drho],
-                  outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0], device=dev)
+        self._predictor()
         if self.cfg.mdbc_corrector:
             self._boundary_density(0.5)
         self._interact(0)
         wp.launch(_int.corrector, self.n,
-                  inputs=common + [st.acc, st.drho, st.shift, m.planes, 0.5 * float(self.case.length_m)],
+                  inputs=self._integrator_inputs() + [st.acc, st.drho, st.shift, m.planes, 0.5 * float(self.case.length_m)],
                   outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0, st.pos_build,
                            st.rebuild_flag, st.step, st.err, st.err_pos, st.err_time], device=dev)
         wp.launch(_int.advance_time, 1, inputs=[st.time, st.dt, st.step], device=dev)
@@ -425,8 +433,6 @@ class Solver:
 
     def save_checkpoint(self, path: str) -> None:
         """Write the evolving state (npz) so that a later process can resume the run (load_checkpoint)."""
-        import os
-
         self.check_error()
         data = {k: getattr(self.state, k).numpy() for k in self.CHECKPOINT_FIELDS}
         data["meta"] = np.array([self.n, self.n_fluid, self.dim, self.dp_m, self.end_time, self.wall_time])
