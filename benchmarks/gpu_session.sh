@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # GPU session driver (device machine): bash benchmarks/gpu_session.sh <phase>; output under $OUT.
 # Staging first (see ../shared/gpu/pack-warp.sh): call 1 carries .gpu/site.part-00 and .whl and runs
-# phase "stage"; call 2 carries .gpu/site.part-01 and runs any phase (it unpacks Warp on first use).
+# phase "stage" (and .gpu/kcache, CUDA binaries built here by benchmarks/warm_cuda_cache.py); call 2 carries .gpu/site.part-01 and runs any phase (it unpacks Warp on first use).
 set -o pipefail
 export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
+export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
   mkdir -p /tmp/stage && cp .gpu/site.part-00 /tmp/stage/ || exit 3
+  mkdir -p /tmp/kcache && { [ ! -d .gpu/kcache ] || cp -r .gpu/kcache/. /tmp/kcache/; }
   python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/whl .whl/*.whl || exit 3
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
   exit 0
@@ -50,7 +52,8 @@ profile)   # the full picture: both kernels' answers, per-stage profiles 2D and 
 paper)     # 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
            # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
   t0=$SECONDS
-  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,16 1500 10
+  [ -f /tmp/dev_checked ] || { device_check 16; touch /tmp/dev_checked; }
+  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,8,16,32 1500 6
   lanes2=$(cat /tmp/best_lanes_2d)
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
   budget=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 45 ))
@@ -59,9 +62,13 @@ paper)     # 2D lane-width check (if not done), then the 2D paper run (35 s) in 
   [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
   ;;
 sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
-  [ -f /tmp/best_lanes_3d ] || lane_check 3 1.6e-3 1,32 100 3
+  [ -f /tmp/best_lanes_3d ] || lane_check 3 1.6e-3 1,16,32 100 3
+  # a thinner Verlet skin (fewer list entries: (2.15/2.3)^3 = 0.82) against more frequent rebuilds
+  timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes $(cat /tmp/best_lanes_3d) \
+      --skin-h 0.15 --rebuild 5 --steps 100 --reps 3 --out $OUT/profile_3d_skin0.15.json 2>&1 | f
   timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda \
       --lanes2d $(cat /tmp/best_lanes_2d 2>/dev/null || echo 1) --lanes3d $(cat /tmp/best_lanes_3d) \
       --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   ;;
 esac
+echo "kernel cache: $(ls /tmp/kcache | wc -l) module variants ($(ls .gpu/kcache 2>/dev/null | wc -l) carried)"

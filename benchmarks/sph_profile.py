@@ -45,8 +45,10 @@ def _time_stage(solver, fn, reps):
     return (time.perf_counter() - t0) / reps * 1e6     # microseconds per launch
 
 
-def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc"):
-    cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes, boundary=boundary)
+def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None):
+    extra = {k: v for k, v in (("skin_h", skin_h), ("rebuild", rebuild)) if v is not None}
+    cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes, boundary=boundary,
+                        **extra)
     s = sph.make_solver(scene, cfg)
     s.run_steps(1)
     s.run_steps(steps // 5)            # warm-up: graph capture, sort
@@ -68,7 +70,8 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc"):
         stages["mdbc boundary density"] = lambda: s._boundary_density(0.0)
     # the repeated stages move the state a little (predictor, advance_time); the solver is discarded after
     out = {k: round(_time_stage(s, f, reps), 2) for k, f in stages.items()}
-    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, particles=s.n, fluid=s.n_fluid,
+    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, skin_h=cfg.skin_h,
+                rebuild_every=s.rebuild_every, particles=s.n, fluid=s.n_fluid,
                 max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,
                 steps=done, wall_s=round(wall, 4), steps_per_s=round(done / wall, 1),
                 us_per_step=round(wall / done * 1e6, 2), particle_steps_per_s=s.n * done / wall,
@@ -86,12 +89,14 @@ def main():
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--reps", type=int, default=50)
     ap.add_argument("--boundary", default="dbc", choices=("dbc", "mdbc"))
+    ap.add_argument("--skin-h", type=float, default=None, help="Verlet skin in h (default: solver's)")
+    ap.add_argument("--rebuild", default=None, help="list rebuild interval (default: solver's)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     rows = []
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:
-            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary)
+            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary, a.skin_h, a.rebuild)
         except Exception as e:          # record and go on: one failing variant must not lose the others
             row = dict(dim=a.dim, dp_m=a.dp, lanes=ln, error=f"{type(e).__name__}: {str(e)[:300]}")
         rows.append(row)
