@@ -119,3 +119,26 @@ def mesh_convergence(table: pd.DataFrame, path: str | Path) -> Path:
     axes[1].grid(alpha=0.3, which="both")
     fig.suptitle("interFoam mesh convergence", fontsize=10)
     return _save(fig, path)
+
+
+def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 1.5e8, target_3d_min_particles: int = 2_000_000) -> Path:
+    """Particle-steps/s against particle count (log-log), one series per (device, dim); the issue's 3D target
+    (>= 1.5e8 particle-steps/s at >= 2 M particles on one H100) as a dotted line."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for (device, dim), g in table.groupby(["device", "dim"]):
+        g = g.sort_values("particles")
+        ax.plot(g["particles"], g["particle_steps_per_s"], marker="o" if dim == 2 else "s", ls="-" if dim == 2 else "--",
+                label=f"{device}, {dim}D")
+    if len(table):
+        xmax = max(float(table["particles"].max()) * 1.5, target_3d_min_particles * 3)
+        ax.hlines(target_3d, target_3d_min_particles, xmax, colors="k", linestyles=":", label="3D target (H100)")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no benchmark results", ha="center", transform=ax.transAxes)
+    ax.set_xlabel("particles (fluid + boundary)")
+    ax.set_ylabel("particle-steps / s")
+    ax.set_title("SPH throughput by device", fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+    return _save(fig, path)

@@ -68,7 +68,8 @@ def checks(metrics: pd.DataFrame) -> pd.DataFrame:
 
 
 def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures: list[str], sections: list[str],
-          speed_csv: str, speed_png: str, convergence: list[str], probe_paths: list[str], out: str | Path) -> Path:
+          speed_csv: str, speed_png: str, convergence: list[str], probe_paths: list[str], out: str | Path,
+          throughput_csv: str | None = None, throughput_png: str | None = None) -> Path:
     metrics = pd.concat([pd.read_csv(p) for p in metrics_paths], ignore_index=True) if metrics_paths else pd.DataFrame()
     parts = [f"<h1>Sloshing validation report — campaign <code>{html.escape(campaign_name)}</code></h1>",
              f"<p>{html.escape(campaign['description'])}</p>",
@@ -109,6 +110,12 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
         conv_csv = [c for c in convergence if c.endswith(".csv")][0]
         conv_png = [c for c in convergence if c.endswith(".png")][0]
         parts += ["<h2>interFoam mesh convergence</h2>", _img(conv_png), _table(pd.read_csv(conv_csv))]
+    if throughput_csv:
+        parts += ["<h2>SPH throughput (benchmark files)</h2>",
+                  '<p class="note">Particle-steps per second measured by the benchmark scripts and committed under '
+                  "<code>benchmarks/results/</code> (the device named in each row; GPU rows come from the lent "
+                  "H100/H200 machine, CPU rows from a shared 2-core box), not by this campaign's runs.</p>",
+                  _img(throughput_png), _table(pd.read_csv(throughput_csv))]
 
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -51,6 +51,21 @@ rule speed_vs_error:
         "../scripts/speed_vs_error.py"
 
 
+rule throughput:
+    input:
+        results=benchmark_results,
+    output:
+        table="results/{campaign}/figures/throughput.csv",
+        figure="results/{campaign}/figures/throughput.png",
+    log:
+        "results/{campaign}/logs/throughput.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/throughput.py"
+
+
 rule mesh_convergence:
     input:
         probes=lambda wc: [f"{run_dir(wc.campaign, r)}/probes.nc" for r in CAMPAIGNS[wc.campaign]["mesh_convergence"]],

@@ -22,6 +22,7 @@ if CAMPAIGN not in CAMPAIGNS:
     raise ValueError(f"config: campaign {CAMPAIGN!r} is not defined (defined: {', '.join(CAMPAIGNS)})")
 
 
+
 wildcard_constraints:
     campaign="[A-Za-z0-9_-]+",
     run="[A-Za-z0-9_.-]+",
@@ -96,5 +97,13 @@ def report_inputs(wildcards):
         "speed": f"results/{c}/figures/speed-vs-error.csv",
         "speed_png": f"results/{c}/figures/speed-vs-error.png",
         "convergence": mesh_convergence_targets(c),
+        "throughput": f"results/{c}/figures/throughput.csv",
+        "throughput_png": f"results/{c}/figures/throughput.png",
         "probes": all_probes(wildcards),
     }
+
+
+def benchmark_results(wildcards):
+    """Throughput files written by the benchmark scripts (tracked files, not workflow outputs) benchmarks/results/sph_*.json."""
+    # absolute: source files of the repository, whatever the working directory (-d) is
+    return sorted(str(p) for p in (ROOT / "benchmarks" / "results").glob("sph_*.json"))

@@ -1,0 +1,54 @@
+"""Solver throughput records (particle-steps per second) from the benchmark results files.
+
+The benchmark scripts (`benchmarks/sph_throughput.py`, `benchmarks/paper_run.py`, the GPU session)
+write JSON files under `benchmarks/results/`: either a list of rows, or an object whose "runs" list
+holds them. Each row names its device, dimension, particle count and particle-steps/s; this module
+gathers them into one table for the report, with the file each came from.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+REQUIRED = ("device", "dim", "particles", "particle_steps_per_s")
+COLUMNS = ["source", "device", "dim", "particles", "particle_steps_per_s", "steps_per_s", "lanes", "case", "dp_m"]
+
+
+class ThroughputFileError(ValueError):
+    """A benchmark results file that is not a list of throughput rows."""
+
+
+def _rows(path: Path) -> list[dict]:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        raise ThroughputFileError(f"{path}: not readable JSON ({e})") from e
+    rows = data.get("runs") if isinstance(data, dict) else data
+    if not isinstance(rows, list):
+        raise ThroughputFileError(f"{path}: expected a list of rows or an object with a 'runs' list")
+    out = []
+    for k, row in enumerate(rows):
+        if not isinstance(row, dict) or "error" in row:
+            continue                      # a variant that failed on the device: recorded, not a throughput
+        missing = [c for c in REQUIRED if c not in row]
+        if missing:
+            raise ThroughputFileError(f"{path}: row {k} lacks {', '.join(missing)}")
+        if not float(row["particle_steps_per_s"]) > 0 or int(row["particles"]) <= 0:
+            raise ThroughputFileError(f"{path}: row {k} has a non-positive particle count or throughput")
+        out.append({"source": path.name, **row})
+    return out
+
+
+def load(paths: list[str | Path]) -> pd.DataFrame:
+    """All throughput rows of `paths` (files without one are an error), the columns of COLUMNS first."""
+    rows = [r for p in paths for r in _rows(Path(p))]
+    table = pd.DataFrame(rows)
+    for c in COLUMNS:
+        if c not in table.columns:
+            table[c] = pd.NA
+    table["dim"] = table["dim"].astype(int)
+    table["particles"] = table["particles"].astype(int)
+    table = table.sort_values(["device", "dim", "particles", "source"], kind="stable").reset_index(drop=True)
+    return table[COLUMNS]

@@ -1,0 +1,52 @@
+"""Benchmark results files -> the report's throughput table (sloshing.throughput)."""
+import json
+from pathlib import Path
+
+import pytest
+
+from sloshing import plots, throughput
+
+ROOT = Path(__file__).resolve().parents[1]
+ROW = dict(device="NVIDIA H100", dim=3, particles=2_000_000, particle_steps_per_s=1.2e8, steps_per_s=60.0)
+
+
+def _write(tmp_path, name, data):
+    p = tmp_path / name
+    p.write_text(json.dumps(data))
+    return p
+
+
+def test_list_and_runs_layouts_and_failed_variants(tmp_path):
+    a = _write(tmp_path, "sph_a.json", [ROW, dict(ROW, dim=2, particles=10_000), dict(dim=2, lanes=32, error="boom")])
+    b = _write(tmp_path, "sph_b.json", {"note": "n", "runs": [dict(ROW, device="cpu", particle_steps_per_s=5e5)]})
+    t = throughput.load([a, b])
+    assert len(t) == 3                               # the failed variant is not a throughput
+    assert list(t.columns[:5]) == ["source", "device", "dim", "particles", "particle_steps_per_s"]
+    assert set(t["source"]) == {"sph_a.json", "sph_b.json"}
+    assert t.loc[t["device"] == "cpu", "particle_steps_per_s"].item() == 5e5
+    png = plots.throughput(t, tmp_path / "tp.png")
+    assert png.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("data,msg", [
+    ({"runs": 3}, "expected a list"),
+    ([{"device": "cpu", "dim": 2}], "lacks particles, particle_steps_per_s"),
+    ([dict(ROW, particle_steps_per_s=0.0)], "non-positive"),
+])
+def test_malformed_files_are_refused(tmp_path, data, msg):
+    with pytest.raises(throughput.ThroughputFileError, match=msg):
+        throughput.load([_write(tmp_path, "sph_bad.json", data)])
+
+
+def test_not_json(tmp_path):
+    p = tmp_path / "sph_x.json"
+    p.write_text("{")
+    with pytest.raises(throughput.ThroughputFileError, match="not readable JSON"):
+        throughput.load([p])
+
+
+def test_committed_results_files_load():
+    files = sorted((ROOT / "benchmarks" / "results").glob("sph_*.json"))
+    assert files, "benchmarks/results/ holds no sph_*.json"
+    t = throughput.load(files)
+    assert len(t) >= len(files) and (t["particle_steps_per_s"] > 0).all()
