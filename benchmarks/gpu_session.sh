@@ -49,6 +49,18 @@ profile)   # the full picture: both kernels' answers, per-stage profiles 2D and 
       --out $OUT/profile_2d_mdbc.json 2>&1 | f
   timeout 120 python3 tests/test_sph_sway.py cuda 0.002 2>&1 | f | tail -2 | tee $OUT/free_decay.log
   ;;
+one)       # everything owed in one call: answers, 2D and 3D lane widths, throughput at >= 5 M particles,
+           # then the 2D paper run in what is left (a later "paper" call resumes it from its checkpoint)
+  t0=$SECONDS
+  device_check 16; touch /tmp/dev_checked
+  LANE_TIMEOUT=100 lane_check 2 0.8e-3 1,16,32 1500 5
+  LANE_TIMEOUT=120 lane_check 3 1.6e-3 1,32 60 2
+  timeout 150 python3 benchmarks/sph_throughput.py --device cuda --lanes2d $(cat /tmp/best_lanes_2d) \
+      --lanes3d $(cat /tmp/best_lanes_3d) --sizes2d 1e5,1e6,5e6 --sizes3d 5e6 --steps 200 \
+      --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
+  CALL_LIMIT=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) )) bash "$0" paper
+  exit $?
+  ;;
 paper)     # 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
            # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
   t0=$SECONDS
