@@ -1,9 +1,12 @@
 """CPU vs CUDA agreement across machines: run the small dam-break case of
 tests/test_sph_devices.py on one device and save the state (npz); `compare` checks two files.
 
-    python benchmarks/device_compare.py run cuda:0 out_cuda.npz [lanes]
-    python benchmarks/device_compare.py run cpu out_cpu.npz
+    python benchmarks/device_compare.py run cuda:0 out_cuda.npz [lanes [steps]]
+    python benchmarks/device_compare.py run cpu out_cpu.npz [lanes [steps]]
     python benchmarks/device_compare.py compare out_cpu.npz out_cuda.npz
+
+On CUDA the first chunk adds the warm-up step issued before graph capture, so a run asked for
+100 steps may record 101; `compare` then says which step count to rerun the other side with.
 """
 import os
 import sys
@@ -31,7 +34,9 @@ def run(device, out, steps=100, lanes=None):
 
 def compare(a, b):
     A, B = np.load(a), np.load(b)
-    assert int(A["steps"]) == int(B["steps"]), (A["steps"], B["steps"])
+    if int(A["steps"]) != int(B["steps"]):
+        sys.exit(f"device_compare: {a} holds {int(A['steps'])} steps, {b} {int(B['steps'])}: "
+                 f"rerun one side with steps = {max(int(A['steps']), int(B['steps']))}")
     out = {k: float(np.abs(A[k] - B[k]).max()) for k in ("pos", "vel", "rho", "prs")}
     out["time_rel"] = float(abs(A["time"] - B["time"]) / A["time"])
     print(out)
@@ -41,6 +46,7 @@ def compare(a, b):
 
 if __name__ == "__main__":
     if sys.argv[1] == "run":
-        run(sys.argv[2], sys.argv[3], lanes=int(sys.argv[4]) if len(sys.argv) > 4 else None)
+        run(sys.argv[2], sys.argv[3], lanes=int(sys.argv[4]) if len(sys.argv) > 4 else None,
+            steps=int(sys.argv[5]) if len(sys.argv) > 5 else 100)
     else:
         compare(sys.argv[2], sys.argv[3])

@@ -122,11 +122,12 @@ def mesh_convergence(table: pd.DataFrame, path: str | Path) -> Path:
 
 
 def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 1.5e8, target_3d_min_particles: int = 2_000_000) -> Path:
-    """Particle-steps/s against particle count (log-log), one series per (device, dim); the issue's 3D target
+    """Particle-steps/s against particle count (log-log), one series per (device, dim), the best variant at each
+    count; the issue's 3D target
     (>= 1.5e8 particle-steps/s at >= 2 M particles on one H100) as a dotted line."""
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for (device, dim), g in table.groupby(["device", "dim"]):
-        g = g.sort_values("particles")
+        g = g.groupby("particles", as_index=False)["particle_steps_per_s"].max()    # best variant (lanes) per size
         ax.plot(g["particles"], g["particle_steps_per_s"], marker="o" if dim == 2 else "s", ls="-" if dim == 2 else "--",
                 label=f"{device}, {dim}D")
     if len(table):

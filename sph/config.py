@@ -95,8 +95,10 @@ class RunConfig:
 # Solver kernel / material constants of the water phase (single phase now; an air phase slots
 # in as material 1 with its own rho0, c0, EOS eq. 13 parameters).
 MAT_WATER = 0
-# default lanes per particle on CUDA, by dimension: the thread-per-particle kernel until the tiled one
-# has been timed on a GPU (benchmarks/sph_profile.py); --lanes N opts in
-LANES_CUDA = {2: 1, 3: 1}
+# default lanes per particle on CUDA, by dimension, from benchmarks/sph_profile.py on one H100 (Warp 1.19.0,
+# benchmarks/results/sph_gpu_h100.json), p25 sway at coefh 1.2, steps/s of whole captured steps:
+#   2D dp 0.8 mm, 24,605 particles: lanes 1 7456, 16 6681, 32 8000  -> 32 (+7 %)
+#   3D dp 1.6 mm, 2.15 M particles: lanes 1 43.0, 32 33.4           -> 1
+LANES_CUDA = {2: 32, 3: 1}
 KIND_FLUID = 0
 KIND_BOUND = 1
