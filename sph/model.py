@@ -35,8 +35,7 @@ class Params:
     r_list: float            # Verlet list radius 2h + skin [m]
     disp_rebuild: float      # rebuild when a particle moved more than this since the last build [m]
     max_nbr: int
-    nbr_si: int              # list entry k of particle i at nbr[i * nbr_si + k * nbr_sk]
-    nbr_sk: int
+    nbr_transposed: int      # 1: entry k of particle i at nbr[k, i] (shape max_nbr x n); 0: nbr[i, k] (n x max_nbr)
     rho_lo: float            # allowed fluid density band, relative to rho0
     rho_hi: float
     shift_a: float           # particle shifting coefficient A (0 = off)
@@ -79,7 +78,7 @@ class State:
     FIELDS_FLT = ("rho", "mass")
     FIELDS_INT = ("kind", "mat")
 
-    def __init__(self, n: int, n_gauges: int, n_samples: int, max_nbr: int, device):
+    def __init__(self, n: int, n_gauges: int, n_samples: int, max_nbr: int, device, nbr_transposed: bool = True):
         z = lambda dt, shape=n: wp.zeros(shape, dtype=dt, device=device)  # noqa: E731
         self.pos = z(wp.vec3)          # world position [m]
         self.vel = z(wp.vec3)          # [m/s]
@@ -97,7 +96,9 @@ class State:
         self.drho = z(float)           # drho/dt [kg/m^3/s]
         self.shift = z(wp.vec3)        # shifting displacement direction (grad C)
         self.pos_build = z(wp.vec3)    # positions at the last neighbour build
-        self.nbr = wp.zeros(n * max_nbr, dtype=int, device=device)   # see Params.nbr_si / nbr_sk
+        # 2D, so that a list of more than 2^31 entries (3D, >= 5 M particles) stays addressable: Warp
+        # checks each dimension against int32 and forms byte offsets in size_t (see Params.nbr_transposed)
+        self.nbr = wp.zeros((max_nbr, n) if nbr_transposed else (n, max_nbr), dtype=int, device=device)
         self.nbr_count = z(int)
         self.time = wp.zeros(1, dtype=wp.float64, device=device)
         self.dt = wp.zeros(1, dtype=float, device=device)

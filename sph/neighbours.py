@@ -2,9 +2,9 @@
 
 The list of particle i holds every j != i with |r_i - r_j| < r_list = 2h + skin at build time
 (boundary particles keep fluid neighbours only, since DBC boundary particles interact with fluid
-only). Entry k of particle i sits at nbr[i * nbr_si + k * nbr_sk]: transposed (si = 1, sk = n) for
-the thread-per-particle interaction, so consecutive threads read consecutive words; row-major
-(si = max_nbr, sk = 1) for the tiled one, so consecutive lanes of one particle's block do. The list stays valid while every particle has moved less than skin/2 since the build
+only). Entry k of particle i sits at nbr[k, i] (transposed, Params.nbr_transposed = 1) for the
+thread-per-particle interaction, so consecutive threads read consecutive words, and at nbr[i, k]
+(row-major) for the tiled one, so consecutive lanes of one particle's block do. The list stays valid while every particle has moved less than skin/2 since the build
 (then no pair can have closed from >= r_list to < 2h); the integrator flags a rebuild on device
 once any particle has moved more than `disp_rebuild` = 0.4 skin, leaving 0.1 skin for the motion
 within one step (CFL-limited to ~0.2 h Ma << 0.1 skin).
@@ -23,7 +23,7 @@ def build_lists(
     grid: wp.uint64,
     pos: wp.array(dtype=wp.vec3),
     kind: wp.array(dtype=int),
-    nbr: wp.array(dtype=int),
+    nbr: wp.array2d(dtype=int),
     nbr_count: wp.array(dtype=int),
     pos_build: wp.array(dtype=wp.vec3),
     rebuild_flag: wp.array(dtype=int),
@@ -48,7 +48,10 @@ def build_lists(
                 d = p - pos[j]
                 if wp.dot(d, d) < r2max:
                     if cnt < prm.max_nbr:
-                        nbr[i * prm.nbr_si + cnt * prm.nbr_sk] = j
+                        if prm.nbr_transposed != 0:
+                            nbr[cnt, i] = j
+                        else:
+                            nbr[i, cnt] = j
                         cnt += 1
                     else:
                         over = 1
@@ -73,15 +76,12 @@ def brute_force_pairs(pos: np.ndarray, kind: np.ndarray, radius: float) -> set:
     return set(zip(i.tolist(), j.tolist()))
 
 
-def lists_to_pairs(nbr: np.ndarray, nbr_count: np.ndarray, si: int | None = None, sk: int | None = None) -> set:
-    """(i, j) pairs of the device lists; strides default to the transposed layout."""
-    n = nbr_count.shape[0]
-    si = 1 if si is None else si
-    sk = n if sk is None else sk
+def lists_to_pairs(nbr: np.ndarray, nbr_count: np.ndarray, transposed: bool = True) -> set:
+    """(i, j) pairs of the device lists (2D array in either layout, see the module doc)."""
+    rows = nbr.T if transposed else nbr
     out = set()
-    for i in range(n):
-        for k in range(int(nbr_count[i])):
-            out.add((i, int(nbr[i * si + k * sk])))
+    for i in range(nbr_count.shape[0]):
+        out.update((i, int(j)) for j in rows[i, : int(nbr_count[i])])
     return out
 
 

@@ -59,9 +59,11 @@ class PairSums:
 
 
 @wp.func
-def nbr_at(prm: Params, nbr: wp.array(dtype=int), i: int, k: int):
-    """Neighbour k of particle i; layout i * nbr_si + k * nbr_sk (see neighbours.py)."""
-    return nbr[i * prm.nbr_si + k * prm.nbr_sk]
+def nbr_at(prm: Params, nbr: wp.array2d(dtype=int), i: int, k: int):
+    """Neighbour k of particle i in the list's layout (Params.nbr_transposed, see neighbours.py)."""
+    if prm.nbr_transposed != 0:
+        return nbr[k, i]
+    return nbr[i, k]
 
 
 @wp.func
@@ -115,7 +117,7 @@ def neighbour_sums(prm: Params, i: int, first: int, stride: int,
                    prs: wp.array(dtype=float), mass: wp.array(dtype=float), kind: wp.array(dtype=int),
                    mat: wp.array(dtype=int), mat_rho0: wp.array(dtype=float), mat_c0: wp.array(dtype=float),
                    mat_b: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
-                   nbr: wp.array(dtype=int), nbr_count: wp.array(dtype=int), want_shift: int):
+                   nbr: wp.array2d(dtype=int), nbr_count: wp.array(dtype=int), want_shift: int):
     """pair_sums over list entries first, first + stride, ... of particle i."""
     m = mat[i]
     pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
@@ -172,7 +174,7 @@ def interact(
     mat_c0: wp.array(dtype=float),
     mat_b: wp.array(dtype=float),
     mat_gamma: wp.array(dtype=float),
-    nbr: wp.array(dtype=int),
+    nbr: wp.array2d(dtype=int),
     nbr_count: wp.array(dtype=int),
     want_dt: int,
     want_shift: int,
@@ -204,7 +206,7 @@ def interact_tiled(
     mat_c0: wp.array(dtype=float),
     mat_b: wp.array(dtype=float),
     mat_gamma: wp.array(dtype=float),
-    nbr: wp.array(dtype=int),
+    nbr: wp.array2d(dtype=int),
     nbr_count: wp.array(dtype=int),
     want_dt: int,
     want_shift: int,

@@ -113,10 +113,9 @@ class Solver:
         prm.max_nbr = max_nbr
         lanes = cfg.lanes if cfg.lanes is not None else (LANES_CUDA[dim] if self.device.is_cuda else 1)
         self.lanes = int(lanes)
-        if self.lanes > 1:
-            prm.nbr_si, prm.nbr_sk = max_nbr, 1      # row-major: a particle's lanes read adjacent entries
-        else:
-            prm.nbr_si, prm.nbr_sk = 1, n            # transposed: adjacent threads read adjacent entries
+        # tiled: row-major, a particle's lanes read adjacent entries; one thread per particle: transposed,
+        # adjacent threads read adjacent entries
+        prm.nbr_transposed = 0 if self.lanes > 1 else 1
         prm.rho_lo = cfg.rho_band
         prm.rho_hi = cfg.rho_band
         prm.shift_a = cfg.shift_coef if cfg.shifting else 0.0
@@ -157,7 +156,7 @@ class Solver:
             n=n, n_fluid=nf, dim=dim, dp=dp, h=h, c0=c0, device=dev,
         )
         self.n_gauges = ng
-        st = self.state = State(n, ng, n_samples, max_nbr, dev)
+        st = self.state = State(n, ng, n_samples, max_nbr, dev, nbr_transposed=bool(prm.nbr_transposed))
         st.pos.assign(wp.array(ref, dtype=wp.vec3, device=dev))
         st.ref.assign(wp.array(ref, dtype=wp.vec3, device=dev))
         if cfg.boundary == "mdbc":

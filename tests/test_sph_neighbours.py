@@ -26,7 +26,7 @@ def test_lists_equal_brute_force(dim, lanes):
     s.state.pos.assign(pos)
     s._rebuild()
     prm = s.model.params
-    got = lists_to_pairs(s.state.nbr.numpy(), s.state.nbr_count.numpy(), prm.nbr_si, prm.nbr_sk)
+    got = lists_to_pairs(s.state.nbr.numpy(), s.state.nbr_count.numpy(), bool(prm.nbr_transposed))
     ref = brute_force_pairs(pos.astype(np.float64), kind, s.model.params.r_list)
     # pairs within r_list * (1 -+ 1e-6) may differ by float32 rounding only
     d = lambda p: np.linalg.norm(pos[p[0]].astype(np.float64) - pos[p[1]])  # noqa: E731
