@@ -32,7 +32,9 @@ campaigns:
   paper:
     description: "The paper's runs (Trimulyono et al. 2019): 30 s of motion after 5 s settling; SPH on a GPU."
     runs:
-      p25-sway-of-2mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002}
+      # p25-sway at 2 mm is off: its 35 s run diverged at t = 23.6 s (time-step collapse, 5920 s wall,
+      # 2026-12-15); 3 mm and 4 mm ran the full 35 s, so 3 mm is the sway reference until 2 mm runs
+      p25-sway-of-6mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006}
       p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
       # roll: the C-grid block layout (openfoam_cases/TIMINGS.md, Run D): the default rows layout diverged
@@ -56,10 +58,10 @@ campaigns:
       p50-sway-sph2d-0.8mm: {solver: sph, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.0008}
       p50-roll-sph2d-0.8mm: {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.0008}
     comparisons:
-      - {name: p25-sway, reference: p25-sway-of-2mm, window_s: [15.0, 35.0],
-         candidates: [p25-sway-of-3mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph3d-1.6mm]}
+      - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph3d-1.6mm]}
       - {name: p25-roll, reference: p25-roll-of-2mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]}
       - {name: p50-sway, reference: p50-sway-of-2mm, window_s: [15.0, 35.0], candidates: [p50-sway-sph2d-0.8mm]}
       - {name: p50-roll, reference: p50-roll-of-2mm, window_s: [15.0, 35.0], candidates: [p50-roll-sph2d-0.8mm]}
-    mesh_convergence: [p25-sway-of-4mm, p25-sway-of-3mm, p25-sway-of-2mm]
+    mesh_convergence: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
