@@ -10,9 +10,13 @@ Resolution: dp = 4 mm (13 particles over the 52.5 mm depth) with the paper's coe
 (Table 3); ~18 min on 2 shared CPU cores, hence slow.
 
 Measured here (dp 4 mm, DBC, 2D, CPU), error vs 1.1001 Hz: coefsound 20 +5.04 % (also +5.03 % at
-dp 3 mm), 40 +3.32 %, 60 +0.47 %; mDBC walls at coefsound 20 +3.89 %. The error follows the sound
-speed, not dp. A likely cause, not measured: the DBC wall gap, which widens with a softer
-equation of state (a narrower effective tank rings higher). Hence the paper's coefsound here.
+dp 3 mm), 40 +3.32 %, 60 +0.47 %; mDBC walls at coefsound 20 +3.89 %; Fourtakas' density diffusion
+at coefsound 20 +4.00 %. The error follows the sound speed, not dp. Looked for, at rest (p25-rest,
+dp 4 mm, first 1-2 s): the DBC wall gap does not widen (first fluid layer at 0.50 dp from the wall
+at coefsound 20 and 60); the Molteni-Colagrossi delta term lifts the top layer by 0.62 mm/s at
+coefsound 20 and 0.23 mm/s at 60 (its hydrostatic diffusion, ~1/c0; Fourtakas' variant: -0.02 mm/s),
+which deepens the pool, but removing it takes only 1 point off the error. The rest is not
+explained yet. Hence the paper's coefsound here.
 """
 import numpy as np
 import pytest
