@@ -17,6 +17,23 @@ import warp as wp
 from .model import ERR_NBR_OVERFLOW, Params, raise_error
 
 
+@wp.func
+def nbr_at(prm: Params, nbr: wp.array2d(dtype=int), i: int, k: int):
+    """Entry k of particle i's list, in the layout of Params.nbr_transposed."""
+    if prm.nbr_transposed != 0:
+        return nbr[k, i]
+    return nbr[i, k]
+
+
+@wp.func
+def nbr_put(prm: Params, nbr: wp.array2d(dtype=int), i: int, k: int, j: int):
+    """Store j as entry k of particle i's list (the layout of nbr_at)."""
+    if prm.nbr_transposed != 0:
+        nbr[k, i] = j
+    else:
+        nbr[i, k] = j
+
+
 @wp.kernel
 def build_lists(
     prm: Params,
@@ -48,10 +65,7 @@ def build_lists(
                 d = p - pos[j]
                 if wp.dot(d, d) < r2max:
                     if cnt < prm.max_nbr:
-                        if prm.nbr_transposed != 0:
-                            nbr[cnt, i] = j
-                        else:
-                            nbr[i, cnt] = j
+                        nbr_put(prm, nbr, i, cnt, j)
                         cnt += 1
                     else:
                         over = 1

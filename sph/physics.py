@@ -40,6 +40,7 @@ import warp as wp
 from .eos import sound_speed
 from .kernels import wendland_f
 from .model import Params
+from .neighbours import nbr_at
 
 
 vec10 = wp.types.vector(length=10, dtype=float)
@@ -56,14 +57,6 @@ class PairSums:
     divr: float         # shifting: div r [-]
     near_bound: float   # boundary neighbours seen (count)
     visc_max: float     # max_b |h v_ab.r_ab / (r_ab^2 + eta^2)| [m/s]
-
-
-@wp.func
-def nbr_at(prm: Params, nbr: wp.array2d(dtype=int), i: int, k: int):
-    """Neighbour k of particle i in the list's layout (Params.nbr_transposed, see neighbours.py)."""
-    if prm.nbr_transposed != 0:
-        return nbr[k, i]
-    return nbr[i, k]
 
 
 @wp.func
