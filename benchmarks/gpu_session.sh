@@ -30,6 +30,20 @@ lane_check() {
 # device_check LANES...: CUDA answers of the small dam break (compare here with `device_compare.py compare`)
 device_check() {
   for ln in "$@"; do timeout 90 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_cuda_l$ln.npz $ln 2>&1 | f | tail -3; done
+  touch /tmp/dev_checked
+}
+# paper_run LIMIT_S: device answers and 2D lane widths (if not done yet), then the 2D paper run (35 s) until
+# LIMIT_S seconds after the call; it stops at that wall budget with a checkpoint that a later call resumes from
+paper_run() {
+  local t0=$SECONDS
+  [ -f /tmp/dev_checked ] || device_check 16
+  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,8,16,32 1500 6
+  [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
+  local budget=$(( $1 - (SECONDS - t0) - 45 ))
+  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $(cat /tmp/best_lanes_2d) \
+      --wall-budget $budget --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 \
+      | f | tee $OUT/paper.log | tail -30
+  [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
 }
 case $phase in
 mini)      # the least useful session: CUDA vs CPU answers, 2D lane widths at the paper resolution
@@ -52,26 +66,16 @@ profile)   # the full picture: both kernels' answers, per-stage profiles 2D and 
 one)       # everything owed in one call: answers, 2D and 3D lane widths, throughput at >= 5 M particles,
            # then the 2D paper run in what is left (a later "paper" call resumes it from its checkpoint)
   t0=$SECONDS
-  device_check 16; touch /tmp/dev_checked
+  device_check 16
   LANE_TIMEOUT=100 lane_check 2 0.8e-3 1,16,32 1500 5
   LANE_TIMEOUT=120 lane_check 3 1.6e-3 1,32 60 2
   timeout 150 python3 benchmarks/sph_throughput.py --device cuda --lanes2d $(cat /tmp/best_lanes_2d) \
       --lanes3d $(cat /tmp/best_lanes_3d) --sizes2d 1e5,1e6,5e6 --sizes3d 5e6 --steps 200 \
       --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
-  CALL_LIMIT=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) )) bash "$0" paper
-  exit $?
+  paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
-paper)     # 2D lane-width check (if not done), then the 2D paper run (35 s) in what is left of the call;
-           # it stops at the wall budget with a checkpoint that the next "paper" call resumes from
-  t0=$SECONDS
-  [ -f /tmp/dev_checked ] || { device_check 16; touch /tmp/dev_checked; }
-  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,8,16,32 1500 6
-  lanes2=$(cat /tmp/best_lanes_2d)
-  [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
-  budget=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 45 ))
-  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $lanes2 --wall-budget $budget \
-      --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -30
-  [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
+paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)
+  paper_run ${CALL_LIMIT:-590}
   ;;
 sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
   [ -f /tmp/best_lanes_3d ] || lane_check 3 1.6e-3 1,16,32 100 3

@@ -72,4 +72,14 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    from sph.geometry import InputError
+    from sph.solver import SimulationError
+
+    try:
+        main()
+    except (InputError, ValueError) as e:       # bad set-up or a foreign checkpoint: one line, exit 2, no output
+        print(f"paper_run: error: {e}", file=sys.stderr)
+        sys.exit(2)
+    except SimulationError as e:                # blow-up: where and when, exit 1, no output
+        print(f"paper_run: {e}", file=sys.stderr)
+        sys.exit(1)
