@@ -56,9 +56,10 @@ def test_response_frequency_estimator():
     assert abs(response_frequency(t, p) - 1.1) < 0.0055
 
 
-def free_sloshing_frequency(device=None, dp=0.004, coefsound=60.0):
+def free_sloshing_frequency(device=None, dp=0.004, coefsound=60.0, density_diffusion="molteni"):
     scene = sloshing.scene.load("p25-sway-pulse")
-    cfg = sph.RunConfig(dim=2, dp=dp, coefsound=coefsound, device=device, progress=False)
+    cfg = sph.RunConfig(dim=2, dp=dp, coefsound=coefsound, device=device, progress=False,
+                        density_diffusion=density_diffusion)
     s = sph.make_solver(scene, cfg)
     ts, xs = [], []
     for t in np.arange(0.0, scene.end_time_s + 1e-9, 0.01):
@@ -84,12 +85,13 @@ def test_free_sloshing_frequency():
     assert abs(err) < 0.05
 
 
-if __name__ == "__main__":      # e.g. on the GPU machine: python tests/test_sph_sway.py cuda 0.002 60
+if __name__ == "__main__":      # e.g. python tests/test_sph_sway.py cuda 0.002 60 [molteni|fourtakas]
     import sys
 
     dev = sys.argv[1] if len(sys.argv) > 1 else None
     dp = float(sys.argv[2]) if len(sys.argv) > 2 else 0.004
     cs = float(sys.argv[3]) if len(sys.argv) > 3 else 60.0
-    f, f_nat, summary = free_sloshing_frequency(dev, dp, cs)
+    dd = sys.argv[4] if len(sys.argv) > 4 else "molteni"
+    f, f_nat, summary = free_sloshing_frequency(dev, dp, cs, dd)
     print(f"free-sloshing frequency {f:.4f} Hz vs natural {f_nat:.4f} Hz: {100 * (f - f_nat) / f_nat:+.2f} % "
-          f"(dp {dp} m, coefsound {cs}); {summary}")
+          f"(dp {dp} m, coefsound {cs}, density diffusion {dd}); {summary}")
