@@ -19,7 +19,7 @@ if [ ! -d /tmp/site/warp ]; then
   test -f .gpu/site.part-01 || { echo "carry .gpu/site.part-01"; exit 3; }
   mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
 fi
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
 # lane_check DIM DP LANES STEPS REPS: time the interaction's lane widths, keep the fastest in /tmp/best_lanes_<DIM>d
 lane_check() {
   timeout ${LANE_TIMEOUT:-200} python3 benchmarks/sph_profile.py --device cuda --dim $1 --dp $2 --lanes $3 --steps $4 \
@@ -72,6 +72,25 @@ one)       # everything owed in one call: answers, 2D and 3D lane widths, throug
   timeout 150 python3 benchmarks/sph_throughput.py --device cuda --lanes2d $(cat /tmp/best_lanes_2d) \
       --lanes3d $(cat /tmp/best_lanes_3d) --sizes2d 1e5,1e6,5e6 --sizes3d 5e6 --steps 200 \
       --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
+  paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
+  ;;
+compare)   # this tree's kernels against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks
+           # data pyproject.toml), same card, same call, then the 2D paper run in what is left
+  t0=$SECONDS
+  device_check 16
+  mkdir -p $OUT/prof
+  P="python3 benchmarks/sph_profile.py --device cuda"
+  for tree in .gpu/base .; do
+    tag=$([ $tree = . ] && echo new || echo base)
+    (cd $tree && timeout 90 $P --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10 --out $OUT/prof/${tag}_2d.json 2>&1 | f | cut -c1-400)
+  done
+  timeout 60 $P --dim 2 --dp 0.8e-3 --lanes 1 --steps 3000 --reps 10 --out $OUT/prof/new_2d_l1.json 2>&1 | f | cut -c1-400
+  (cd .gpu/base && timeout 100 $P --dim 3 --dp 1.6e-3 --lanes 1 --steps 60 --reps 2 --out $OUT/prof/base_3d.json 2>&1 | f | cut -c1-400)
+  for lay in columns rows; do
+    timeout 100 $P --dim 3 --dp 1.6e-3 --lanes 1 --layout $lay --steps 60 --reps 2 --out $OUT/prof/new_3d_$lay.json 2>&1 | f | cut -c1-400
+  done
+  tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
+  echo 32 > /tmp/best_lanes_2d
   paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)

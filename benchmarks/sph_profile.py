@@ -45,8 +45,9 @@ def _time_stage(solver, fn, reps):
     return (time.perf_counter() - t0) / reps * 1e6     # microseconds per launch
 
 
-def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None):
-    extra = {k: v for k, v in (("skin_h", skin_h), ("rebuild", rebuild)) if v is not None}
+def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None, extra=None):
+    extra = dict(extra or {})
+    extra.update({k: v for k, v in (("skin_h", skin_h), ("rebuild", rebuild)) if v is not None})
     cfg = sph.RunConfig(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes, boundary=boundary,
                         **extra)
     s = sph.make_solver(scene, cfg)
@@ -63,7 +64,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
         "interact (no dt bound)": lambda: s._interact(0),
         "single-thread kernel (advance_time)": lambda: wp.launch(_int.advance_time, 1, inputs=[st.time, st.dt, st.step],
                                                     device=dev),
-        "predictor": s._predictor,
+        "predictor (+ dt)": lambda: s._predictor(False),
         "gauges": s._sample_gauges,
     }
     if boundary == "mdbc":
@@ -71,6 +72,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
     # the repeated stages move the state a little (predictor, advance_time); the solver is discarded after
     out = {k: round(_time_stage(s, f, reps), 2) for k, f in stages.items()}
     return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, skin_h=cfg.skin_h,
+                nbr_layout="columns" if s.model.params.nbr_transposed else "rows", config_overrides=extra,
                 rebuild_every=s.rebuild_every, particles=s.n, fluid=s.n_fluid,
                 max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,
                 steps=done, wall_s=round(wall, 4), steps_per_s=round(done / wall, 1),
@@ -91,12 +93,15 @@ def main():
     ap.add_argument("--boundary", default="dbc", choices=("dbc", "mdbc"))
     ap.add_argument("--skin-h", type=float, default=None, help="Verlet skin in h (default: solver's)")
     ap.add_argument("--rebuild", default=None, help="list rebuild interval (default: solver's)")
+    ap.add_argument("--layout", default=None, choices=("auto", "rows", "columns"), help="neighbour-list layout")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    extra = {"nbr_layout": a.layout} if a.layout else {}
     rows = []
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:
-            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary, a.skin_h, a.rebuild)
+            row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary, a.skin_h, a.rebuild,
+                          extra)
         except Exception as e:          # record and go on: one failing variant must not lose the others
             row = dict(dim=a.dim, dp_m=a.dp, lanes=ln, error=f"{type(e).__name__}: {str(e)[:300]}")
         rows.append(row)

@@ -33,7 +33,7 @@ import warp as wp
 from .eos import tait_pressure
 from .geometry import inward_planes, wall_distance
 from .kernels import wendland_f, wendland_w
-from .model import Params
+from .model import Params, pack_pr
 from .motion import Motion, motion_sample_q, rigid_pos
 
 
@@ -81,7 +81,8 @@ def mdbc_density(prm: Params, mo: Motion, grid: wp.uint64, time: wp.array(dtype=
                  kind: wp.array(dtype=int), mat: wp.array(dtype=int), ghost_ref: wp.array(dtype=wp.vec3),
                  pos: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float),
                  mat_rho0: wp.array(dtype=float), mat_b: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
-                 rho: wp.array(dtype=float), prs: wp.array(dtype=float)):
+                 rho: wp.array(dtype=float), prs: wp.array(dtype=float),
+                 pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4)):
     """Boundary density and pressure from the ghost-node fit (module doc), at t + dt_fraction dt."""
     i = wp.tid()
     if kind[i] == 0:
@@ -118,5 +119,10 @@ def mdbc_density(prm: Params, mo: Motion, grid: wp.uint64, time: wp.array(dtype=
         r = rho_ref + sol[0] + wp.dot(pos[i] - g, wp.vec3(sol[1], sol[2], sol[3]))
     elif A[0, 0] > 0.0:
         r = rho_ref + rhs[0] / A[0, 0]
+    P = tait_pressure(r, rho_ref, mat_b[m], mat_gamma[m])
     rho[i] = r
-    prs[i] = tait_pressure(r, rho_ref, mat_b[m], mat_gamma[m])
+    prs[i] = P
+    pr[i] = pack_pr(pos[i], r, False)
+    vv = vp[i]
+    vv[3] = P
+    vp[i] = vv

@@ -1,6 +1,6 @@
 """Symplectic predictor-corrector (paper eqs. 14-17, Leimkuhler et al. 1996) with variable dt
 (eqs. 18-20). Everything stays on the device: dt is reduced into dt_min[0] by the first
-interaction pass, finalised by `finalize_dt` into dt[0], and read by later kernels; the time
+interaction pass, finalised by the predictor (step_dt) into dt[0], and read by later kernels; the time
 t (float64, so that 35 s / 6 us steps do not lose precision) and the step counter live on device.
 
   predictor:  r^{n+1/2} = r^n + dt/2 v^n,   v^{n+1/2} = v^n + dt/2 F^n,   rho^{n+1/2} = rho^n + dt/2 D^n
@@ -20,22 +20,21 @@ from __future__ import annotations
 import warp as wp
 
 from .eos import tait_pressure
-from .model import ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, Params, raise_error
+from .model import ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, Params, pack_pr, pack_vp, raise_error
 from .motion import Motion, motion_sample_dq, motion_sample_q, rigid_inv, rigid_pos, rigid_vel
 
 
-@wp.kernel
-def finalize_dt(prm: Params, dt_min: wp.array(dtype=float), time: wp.array(dtype=wp.float64),
-                dt: wp.array(dtype=float), step: wp.array(dtype=int),
-                err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_time: wp.array(dtype=wp.float64)):
-    d = prm.cfl * dt_min[0]
-    dt_min[0] = 1.0e30
-    if time[0] >= prm.end_time or err[0] != 0:
-        d = 0.0        # finished (or failed): remaining steps of a captured chunk are no-ops
-    elif d < prm.dt_floor or not wp.isfinite(d):
-        raise_error(err, err_pos, err_time, time, step, ERR_DT, -1, wp.vec3(d, 0.0, 0.0))
-        d = 0.0
-    dt[0] = d
+@wp.func
+def step_dt(prm: Params, dt_min: float, t: wp.float64, err0: int, stale_list: int):
+    """dt = CFL min(dt_f, dt_cv) (eqs. 18-20) from the reduced bound; 0 once finished or failed, on a
+    collapsed dt, or on a stale list (the caller records those errors). A pure function of values no
+    thread changes during the predictor, so every thread gets the same dt."""
+    d = prm.cfl * dt_min
+    if t >= prm.end_time or err0 != 0 or stale_list != 0:
+        return 0.0
+    if d < prm.dt_floor or not wp.isfinite(d):
+        return 0.0
+    return d
 
 
 @wp.kernel
@@ -45,33 +44,59 @@ def predictor(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
               acc: wp.array(dtype=wp.vec3), drho: wp.array(dtype=float),
               pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
               prs: wp.array(dtype=float),
-              pos0: wp.array(dtype=wp.vec3), vel0: wp.array(dtype=wp.vec3), rho0: wp.array(dtype=float)):
+              pos0: wp.array(dtype=wp.vec3), vel0: wp.array(dtype=wp.vec3), rho0: wp.array(dtype=float),
+              pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4),
+              dt_min: wp.array(dtype=float), check_skin: int, rebuild_flag: wp.array(dtype=int),
+              step: wp.array(dtype=int),
+              err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_time: wp.array(dtype=wp.float64)):
+    """Half step (module doc). Also finalises dt (every thread evaluates step_dt; thread 0 stores it and
+    records a collapsed dt, or, with check_skin in fixed-interval rebuild mode, a particle that moved
+    beyond the skin before its scheduled rebuild)."""
     i = wp.tid()
-    d = dt[0]
+    stale = int(0)
+    if check_skin != 0 and rebuild_flag[0] != 0:
+        stale = 1
+    t0 = time[0]
+    d = step_dt(prm, dt_min[0], t0, err[0], stale)
+    if i == 0:
+        dt[0] = d
+        dc = prm.cfl * dt_min[0]
+        if stale != 0 and err[0] == 0 and t0 < prm.end_time:
+            raise_error(err, err_pos, err_time, time, step, ERR_SKIN, -1, wp.vec3(0.0, 0.0, 0.0))
+        elif d == 0.0 and err[0] == 0 and t0 < prm.end_time:
+            raise_error(err, err_pos, err_time, time, step, ERR_DT, -1, wp.vec3(dc, 0.0, 0.0))
     if d == 0.0:
         return
     hd = 0.5 * d
     m = mat[i]
     r = rho[i]
     rho0[i] = r
-    if kind[i] == 0:
+    fluid = kind[i] == 0
+    p1 = wp.vec3(0.0)
+    v1 = wp.vec3(0.0)
+    if fluid:
         p = pos[i]
         v = vel[i]
         pos0[i] = p
         vel0[i] = v
-        pos[i] = p + v * hd
-        vel[i] = v + acc[i] * hd
+        p1 = p + v * hd
+        v1 = v + acc[i] * hd
         r = r + drho[i] * hd
     else:
         th = time[0] + wp.float64(hd)
         q = motion_sample_q(mo, th)
         dq = motion_sample_dq(mo, th)
-        pos[i] = rigid_pos(ref[i], q, mo.axis_z)
-        vel[i] = rigid_vel(ref[i], q, dq, mo.axis_z)
+        p1 = rigid_pos(ref[i], q, mo.axis_z)
+        v1 = rigid_vel(ref[i], q, dq, mo.axis_z)
         if prm.mdbc == 0:
             r = wp.max(r + drho[i] * hd, mat_rho0[m])
+    P = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
+    pos[i] = p1
+    vel[i] = v1
     rho[i] = r
-    prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
+    prs[i] = P
+    pr[i] = pack_pr(p1, r, fluid)
+    vp[i] = pack_vp(v1, P)
 
 
 @wp.kernel
@@ -85,8 +110,11 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
               pos0: wp.array(dtype=wp.vec3), vel0: wp.array(dtype=wp.vec3), rho0: wp.array(dtype=float),
               pos_build: wp.array(dtype=wp.vec3), rebuild_flag: wp.array(dtype=int),
               step: wp.array(dtype=int),
-              err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_time: wp.array(dtype=wp.float64)):
+              err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_time: wp.array(dtype=wp.float64),
+              pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4), dt_min: wp.array(dtype=float)):
     i = wp.tid()
+    if i == 0:
+        dt_min[0] = 1.0e30          # the predictor has read it: open the next step's reduction
     d = dt[0]
     if d == 0.0:
         return
@@ -94,7 +122,10 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
     r = rho0[i] + drho[i] * d
     t1 = time[0] + wp.float64(d)
     q = motion_sample_q(mo, t1)
-    if kind[i] == 0:
+    fluid = kind[i] == 0
+    p = wp.vec3(0.0)
+    v1 = wp.vec3(0.0)
+    if fluid:
         v0 = vel0[i]
         v1 = v0 + acc[i] * d
         p = pos0[i] + (v0 + v1) * (0.5 * d)
@@ -121,15 +152,20 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
                 raise_error(err, err_pos, err_time, time, step, ERR_LEFT_TANK, i, p)
     else:
         dq = motion_sample_dq(mo, t1)
-        pos[i] = rigid_pos(ref[i], q, mo.axis_z)
-        vel[i] = rigid_vel(ref[i], q, dq, mo.axis_z)
+        p = rigid_pos(ref[i], q, mo.axis_z)
+        v1 = rigid_vel(ref[i], q, dq, mo.axis_z)
+        pos[i] = p
+        vel[i] = v1
         if prm.mdbc == 0:
             r = wp.max(r, mat_rho0[m])
         else:
             r = rho0[i]        # mDBC: the fitted density holds through the step (refit at the next step)
+    P = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
     rho[i] = r
-    prs[i] = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
-    dx = pos[i] - pos_build[i]
+    prs[i] = P
+    pr[i] = pack_pr(p, r, fluid)
+    vp[i] = pack_vp(v1, P)
+    dx = p - pos_build[i]
     if wp.dot(dx, dx) > prm.disp_rebuild * prm.disp_rebuild:
         rebuild_flag[0] = 1
 
@@ -140,14 +176,6 @@ def advance_time(time: wp.array(dtype=wp.float64), dt: wp.array(dtype=float), st
     if d > 0.0:
         time[0] = time[0] + wp.float64(d)
         step[0] = step[0] + 1
-
-
-@wp.kernel
-def skin_guard(rebuild_flag: wp.array(dtype=int), time: wp.array(dtype=wp.float64), step: wp.array(dtype=int),
-               err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_time: wp.array(dtype=wp.float64)):
-    """Fixed-interval rebuild mode: a displacement beyond the skin before the scheduled rebuild is an error."""
-    if rebuild_flag[0] != 0:
-        raise_error(err, err_pos, err_time, time, step, ERR_SKIN, -1, wp.vec3(0.0, 0.0, 0.0))
 
 
 @wp.kernel

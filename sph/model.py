@@ -48,6 +48,8 @@ class Params:
     n_planes: int
     mdbc_det_min: float      # mDBC: first-order fit when |det A| >= this, else Shepard (boundary.py)
     mdbc: int                # 1: boundary density from mDBC ghost nodes (no boundary continuity update)
+    uniform_mat: int         # 1: every particle is material 0 with mass mass0 (the pair loop skips mass/mat loads)
+    mass0: float             # particle mass when uniform_mat [kg]
 
 
 @dataclass
@@ -96,6 +98,12 @@ class State:
         self.drho = z(float)           # drho/dt [kg/m^3/s]
         self.shift = z(wp.vec3)        # shifting displacement direction (grad C)
         self.pos_build = z(wp.vec3)    # positions at the last neighbour build
+        # what the interaction reads of a neighbour, packed into two 16-byte records (two cache sectors per
+        # neighbour instead of eight arrays): pr = (x, y, z, +rho fluid / -rho boundary), vp = (vx, vy, vz, P).
+        # Mirrors of pos/rho/kind and vel/prs, written by the predictor, corrector and mDBC kernels;
+        # Solver.refresh_packed() after any other change of those arrays
+        self.pr = z(wp.vec4)
+        self.vp = z(wp.vec4)
         # 2D, so that a list of more than 2^31 entries (3D, >= 5 M particles) stays addressable: Warp
         # checks each dimension against int32 and forms byte offsets in size_t (see Params.nbr_transposed)
         self.nbr = wp.zeros((max_nbr, n) if nbr_transposed else (n, max_nbr), dtype=int, device=device)
@@ -142,3 +150,23 @@ def raise_error(err: wp.array(dtype=int), err_pos: wp.array(dtype=wp.vec3), err_
         err[3] = step[0]
         err_pos[0] = p
         err_time[0] = time[0]
+
+
+@wp.func
+def unpack_xyz(a: wp.vec4):
+    return wp.vec3(a[0], a[1], a[2])
+
+
+@wp.func
+def pack_pr(p: wp.vec3, rho: float, fluid: bool):
+    """The pr record of State (position, density signed by kind: > 0 fluid, < 0 boundary)."""
+    w = rho
+    if not fluid:
+        w = -wp.max(rho, 1.0e-30)     # a non-positive boundary density still reads as boundary (and blows up)
+    return wp.vec4(p[0], p[1], p[2], w)
+
+
+@wp.func
+def pack_vp(v: wp.vec3, prs: float):
+    """The vp record of State (velocity, pressure)."""
+    return wp.vec4(v[0], v[1], v[2], prs)

@@ -39,7 +39,7 @@ import warp as wp
 
 from .eos import sound_speed
 from .kernels import wendland_f
-from .model import Params
+from .model import Params, pack_pr, pack_vp, unpack_xyz
 from .neighbours import nbr_at
 
 
@@ -62,38 +62,43 @@ class PairSums:
 @wp.func
 def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: float, pri: float,
               c0i: float, rho0i: float, bi: float, gammai: float, fluid_i: bool, want_shift: int,
-              pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
-              prs: wp.array(dtype=float), mass: wp.array(dtype=float), kind: wp.array(dtype=int),
+              pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4), mass: wp.array(dtype=float),
               mat: wp.array(dtype=int), mat_c0: wp.array(dtype=float)):
     """Add neighbour j's terms of eqs. 9, 11 (and shifting) for particle i (module doc)."""
     out = s
     h = prm.h
-    rij = pi - pos[j]
+    prj = pr[j]
+    rij = pi - unpack_xyz(prj)
     r2 = wp.dot(rij, rij)
     if r2 >= 4.0 * h * h or r2 < 1.0e-18:
         return out
     fac = wendland_f(wp.sqrt(r2) / h, prm.ad, h)
     gw = rij * fac
-    vij = vi - vel[j]
-    mj = mass[j]
-    rhoj = rho[j]
+    vpj = vp[j]
+    vij = vi - unpack_xyz(vpj)
+    rhoj = wp.abs(prj[3])
+    mj = prm.mass0
+    c0j = c0i
+    if prm.uniform_mat == 0:
+        mj = mass[j]
+        c0j = mat_c0[mat[j]]
     out.drho += mj * wp.dot(vij, gw)
     if fluid_i:
         vr = wp.dot(vij, rij)
         mu = h * vr / (r2 + prm.eta2)
         out.visc_max = wp.max(out.visc_max, wp.abs(mu))
-        pterm = (pri + prs[j]) / (rhoi * rhoj)
+        pterm = (pri + vpj[3]) / (rhoi * rhoj)
         if vr < 0.0:
-            cbar = 0.5 * (c0i + mat_c0[mat[j]])
+            cbar = 0.5 * (c0i + c0j)
             pterm += -prm.visc_alpha * cbar * mu / (0.5 * (rhoi + rhoj))
         out.acc -= mj * pterm * gw
-        if kind[j] != 0:
+        if prj[3] < 0.0:
             out.near_bound += 1.0
         elif prm.delta_mode > 0:
             psi = rhoj - rhoi
             if prm.delta_mode == 2:
                 # hydrostatic density difference rho^H_b - rho^H_a (Fourtakas et al. 2019)
-                zab = pi[2] - pos[j][2]
+                zab = rij[2]
                 psi -= rho0i * (wp.pow(1.0 + rho0i * (-prm.gravity[2]) * zab / bi, 1.0 / gammai) - 1.0)
             # (r_ba . grad_a W_ab)/|r_ab|^2 = -fac   (diffusive sign, see module doc)
             out.ddiff += 2.0 * prm.delta * h * c0i * psi * (-fac) * mj / rhoj
@@ -106,20 +111,20 @@ def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: 
 
 @wp.func
 def neighbour_sums(prm: Params, i: int, first: int, stride: int,
-                   pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
-                   prs: wp.array(dtype=float), mass: wp.array(dtype=float), kind: wp.array(dtype=int),
+                   pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4), mass: wp.array(dtype=float),
                    mat: wp.array(dtype=int), mat_rho0: wp.array(dtype=float), mat_c0: wp.array(dtype=float),
                    mat_b: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
                    nbr: wp.array2d(dtype=int), nbr_count: wp.array(dtype=int), want_shift: int):
     """pair_sums over list entries first, first + stride, ... of particle i."""
     m = mat[i]
-    pi, vi, rhoi, pri = pos[i], vel[i], rho[i], prs[i]
+    pri4, vpi4 = pr[i], vp[i]
+    pi, vi, rhoi, pri = unpack_xyz(pri4), unpack_xyz(vpi4), wp.abs(pri4[3]), vpi4[3]
     c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
-    fluid_i = kind[i] == 0
+    fluid_i = pri4[3] > 0.0
     s = PairSums()
     for k in range(first, nbr_count[i], stride):
         s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
-                      want_shift, pos, vel, rho, prs, mass, kind, mat, mat_c0)
+                      want_shift, pr, vp, mass, mat, mat_c0)
     return s
 
 
@@ -154,14 +159,21 @@ def particle_rates(prm: Params, i: int, s: PairSums, fluid_i: bool, rhoi: float,
 
 
 @wp.kernel
+def pack_state(pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3), rho: wp.array(dtype=float),
+               prs: wp.array(dtype=float), kind: wp.array(dtype=int),
+               pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4)):
+    """Refresh the packed neighbour records (State.pr, State.vp) from the state arrays."""
+    i = wp.tid()
+    pr[i] = pack_pr(pos[i], rho[i], kind[i] == 0)
+    vp[i] = pack_vp(vel[i], prs[i])
+
+
+@wp.kernel
 def interact(
     prm: Params,
-    pos: wp.array(dtype=wp.vec3),
-    vel: wp.array(dtype=wp.vec3),
-    rho: wp.array(dtype=float),
-    prs: wp.array(dtype=float),
+    pr: wp.array(dtype=wp.vec4),
+    vp: wp.array(dtype=wp.vec4),
     mass: wp.array(dtype=float),
-    kind: wp.array(dtype=int),
     mat: wp.array(dtype=int),
     mat_rho0: wp.array(dtype=float),
     mat_c0: wp.array(dtype=float),
@@ -178,22 +190,20 @@ def interact(
 ):
     """One thread per particle (lanes = 1): its whole neighbour list in one loop."""
     i = wp.tid()
-    s = neighbour_sums(prm, i, 0, 1, pos, vel, rho, prs, mass, kind, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
+    s = neighbour_sums(prm, i, 0, 1, pr, vp, mass, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
                        nbr, nbr_count, want_shift)
     m = mat[i]
-    particle_rates(prm, i, s, kind[i] == 0, rho[i], mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
+    w = pr[i][3]
+    particle_rates(prm, i, s, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
                    acc, drho, shift, dt_min)
 
 
 @wp.kernel
 def interact_tiled(
     prm: Params,
-    pos: wp.array(dtype=wp.vec3),
-    vel: wp.array(dtype=wp.vec3),
-    rho: wp.array(dtype=float),
-    prs: wp.array(dtype=float),
+    pr: wp.array(dtype=wp.vec4),
+    vp: wp.array(dtype=wp.vec4),
     mass: wp.array(dtype=float),
-    kind: wp.array(dtype=int),
     mat: wp.array(dtype=int),
     mat_rho0: wp.array(dtype=float),
     mat_c0: wp.array(dtype=float),
@@ -211,7 +221,7 @@ def interact_tiled(
     """One block per particle (launch_tiled, block_dim = lanes): lane l takes list entries l, l + L, ...;
     the partial sums are combined with tile reductions. On the CPU the block is one lane wide."""
     i, lane = wp.tid()
-    s = neighbour_sums(prm, i, lane, wp.block_dim(), pos, vel, rho, prs, mass, kind, mat, mat_rho0, mat_c0,
+    s = neighbour_sums(prm, i, lane, wp.block_dim(), pr, vp, mass, mat, mat_rho0, mat_c0,
                        mat_b, mat_gamma, nbr, nbr_count, want_shift)
     part = vec10(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
                  s.near_bound)
@@ -228,5 +238,6 @@ def interact_tiled(
         t.near_bound = tot[9]
         t.visc_max = vmax
         m = mat[i]
-        particle_rates(prm, i, t, kind[i] == 0, rho[i], mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt,
+        w = pr[i][3]
+        particle_rates(prm, i, t, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt,
                        want_shift, acc, drho, shift, dt_min)

@@ -1,7 +1,7 @@
 """The solver: builds Model + State from a Case and a RunConfig, and advances them.
 
-One step = [rebuild lists if flagged] -> interact(n) (+ dt reduction) -> finalize_dt ->
-predictor -> interact(n+1/2) -> corrector (+ checks, rebuild flag) -> advance_time -> gauges.
+One step = [rebuild lists if flagged] -> interact(n) (+ dt reduction) -> predictor (+ dt) ->
+interact(n+1/2) -> corrector (+ checks, rebuild flag) -> advance_time -> gauges.
 No host<->device copy inside the loop: on CUDA `steps_per_graph` steps are captured once into a
 CUDA graph (the conditional rebuild is a graph conditional node, wp.capture_if) and replayed;
 the host reads the tiny time/step/error arrays only every `check_every_s` seconds of wall time.
@@ -114,8 +114,9 @@ class Solver:
         lanes = cfg.lanes if cfg.lanes is not None else (LANES_CUDA[dim] if self.device.is_cuda else 1)
         self.lanes = int(lanes)
         # tiled: row-major, a particle's lanes read adjacent entries; one thread per particle: transposed,
-        # adjacent threads read adjacent entries
-        prm.nbr_transposed = 0 if self.lanes > 1 else 1
+        # adjacent threads read adjacent entries (config nbr_layout overrides, for benchmarks)
+        layout = cfg.nbr_layout if cfg.nbr_layout != "auto" else ("rows" if self.lanes > 1 else "columns")
+        prm.nbr_transposed = 1 if layout == "columns" else 0
         prm.rho_lo = cfg.rho_band
         prm.rho_hi = cfg.rho_band
         prm.shift_a = cfg.shift_coef if cfg.shifting else 0.0
@@ -130,6 +131,8 @@ class Solver:
         prm.n_planes = len(planes)
         prm.mdbc_det_min = cfg.mdbc_det_min
         prm.mdbc = 1 if cfg.boundary == "mdbc" else 0
+        prm.uniform_mat = 1       # one material, one particle mass (a second phase sets 0)
+        prm.mass0 = float(mass[0])
 
         if case.motion is None:
             motion = static_motion(case.axis_z, self.end_time, dev)
@@ -170,6 +173,7 @@ class Solver:
         m = self.model
         wp.launch(_int.init_pressure, n, inputs=[st.kind, st.mat, st.rho, m.mat_rho0, m.mat_b, m.mat_gamma],
                   outputs=[st.prs], device=dev)
+        self.refresh_packed()
 
         # hash grid: cell = list radius; ~ (extent / r_list) cells per axis, hashed
         ext = np.ptp(ref, axis=0) + 4 * r_list
@@ -200,6 +204,13 @@ class Solver:
         self._sample_gauges()         # t = 0 sample
 
     # ------------------------------------------------------------------ launches
+    def refresh_packed(self):
+        """Rewrite the interaction's packed records (State.pr, State.vp) from pos/vel/rho/prs/kind:
+        needed after any change of those arrays other than the solver's own kernels."""
+        st = self.state
+        wp.launch(_phys.pack_state, self.n, inputs=[st.pos, st.vel, st.rho, st.prs, st.kind],
+                  outputs=[st.pr, st.vp], device=self.device)
+
     def _rebuild(self):
         st, m = self.state, self.model
         self.grid.build(st.pos, m.params.r_list)
@@ -210,7 +221,7 @@ class Solver:
 
     def _interact(self, want_dt):
         st, m = self.state, self.model
-        args = dict(inputs=[m.params, st.pos, st.vel, st.rho, st.prs, st.mass, st.kind, st.mat,
+        args = dict(inputs=[m.params, st.pr, st.vp, st.mass, st.mat,
                             m.mat_rho0, m.mat_c0, m.mat_b, m.mat_gamma, st.nbr, st.nbr_count,
                             want_dt, 1 if (self.cfg.shifting and not want_dt) else 0],
                     outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
@@ -223,10 +234,12 @@ class Solver:
         st, m = self.state, self.model
         return [m.params, m.motion, st.time, st.dt, st.kind, st.mat, st.ref, m.mat_rho0, m.mat_b, m.mat_gamma]
 
-    def _predictor(self):
+    def _predictor(self, check_skin):
         st = self.state
         wp.launch(_int.predictor, self.n, inputs=self._integrator_inputs() + [st.acc, st.drho],
-                  outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0], device=self.device)
+                  outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0, st.pr, st.vp,
+                           st.dt_min, int(check_skin), st.rebuild_flag, st.step, st.err, st.err_pos, st.err_time],
+                  device=self.device)
 
     def _boundary_density(self, dt_fraction):
         """mDBC: boundary density from the ghost nodes at t + dt_fraction dt (DBC: nothing to do)."""
@@ -236,7 +249,7 @@ class Solver:
         wp.launch(_bnd.mdbc_density, self.n,
                   inputs=[m.params, m.motion, self.grid.id, st.time, st.dt, float(dt_fraction), st.kind, st.mat,
                           st.ghost, st.pos, st.mass, m.mat_rho0, m.mat_b, m.mat_gamma],
-                  outputs=[st.rho, st.prs], device=self.device)
+                  outputs=[st.rho, st.prs, st.pr, st.vp], device=self.device)
 
     def _sample_gauges(self):
         if self.n_gauges == 0:
@@ -250,25 +263,24 @@ class Solver:
     def _step(self, k_in_chunk=0):
         st, m, dev = self.state, self.model, self.device
         prm = m.params
+        check_skin = False
         if self.rebuild_every is None:
             wp.capture_if(st.rebuild_flag, on_true=self._rebuild)
         elif k_in_chunk % self.rebuild_every == 0:
             self._rebuild()
         else:
-            wp.launch(_int.skin_guard, 1, inputs=[st.rebuild_flag, st.time, st.step],
-                      outputs=[st.err, st.err_pos, st.err_time], device=dev)
+            check_skin = True     # a particle beyond the skin before the scheduled rebuild is an error
         self._boundary_density(0.0)
         self._interact(1)
-        wp.launch(_int.finalize_dt, 1, inputs=[prm, st.dt_min, st.time],
-                  outputs=[st.dt, st.step, st.err, st.err_pos, st.err_time], device=dev)
-        self._predictor()
+        self._predictor(check_skin)
         if self.cfg.mdbc_corrector:
             self._boundary_density(0.5)
         self._interact(0)
         wp.launch(_int.corrector, self.n,
                   inputs=self._integrator_inputs() + [st.acc, st.drho, st.shift, m.planes, 0.5 * float(self.case.length_m)],
                   outputs=[st.pos, st.vel, st.rho, st.prs, st.pos0, st.vel0, st.rho0, st.pos_build,
-                           st.rebuild_flag, st.step, st.err, st.err_pos, st.err_time], device=dev)
+                           st.rebuild_flag, st.step, st.err, st.err_pos, st.err_time, st.pr, st.vp, st.dt_min],
+                  device=dev)
         wp.launch(_int.advance_time, 1, inputs=[st.time, st.dt, st.step], device=dev)
         self._sample_gauges()
 
@@ -290,6 +302,7 @@ class Solver:
             a = getattr(st, name)
             wp.launch(_nb.gather_int, self.n, inputs=[a, self._perm], outputs=[self._tmp_int], device=dev)
             wp.copy(a, self._tmp_int)
+        self.refresh_packed()
         self._rebuild()
 
     def _fallback_capture(self, k, err):
@@ -450,6 +463,7 @@ class Solver:
             getattr(self.state, k).assign(data[k])
         self.wall_time = float(wall)
         self._graph = None          # recapture; lists are rebuilt for the loaded positions
+        self.refresh_packed()
         self._rebuild()
 
     # ------------------------------------------------------------------ outputs

@@ -24,6 +24,7 @@ def test_lists_equal_brute_force(dim, lanes):
     kind = s.state.kind.numpy()
     pos[kind == 0] += jitter[kind == 0]
     s.state.pos.assign(pos)
+    s.refresh_packed()
     s._rebuild()
     prm = s.model.params
     got = lists_to_pairs(s.state.nbr.numpy(), s.state.nbr_count.numpy(), bool(prm.nbr_transposed))
@@ -46,6 +47,7 @@ def test_list_rebuild_follows_displacement():
     pos = s.state.pos.numpy()
     pos[0, 0] += 0.6 * s.cfg.skin_h * s.h
     s.state.pos.assign(pos)
+    s.refresh_packed()
     s.run_steps(2)
     assert int(s.state.n_rebuilds.numpy()[0]) == n0 + 1
 
@@ -73,5 +75,6 @@ def test_skin_guard_stops_a_stale_list():
     pos = s.state.pos.numpy()
     pos[0, 0] += 0.6 * s.cfg.skin_h * s.h
     s.state.pos.assign(pos)
+    s.refresh_packed()
     with pytest.raises(sph.SimulationError, match="skin"):
         s.run_steps(3)

@@ -22,9 +22,11 @@ def _lattice_solver(cfg_kw, device="cpu", g=9.81):
 
 def _interact(s, rho):
     s.state.rho.assign(rho.astype(np.float32))
+    s.refresh_packed()
     m = s.model
     prs = tait_pressure_np(rho, 1000.0, s.b).astype(np.float32)
     s.state.prs.assign(prs)
+    s.refresh_packed()
     s._interact(1)
     return s.state.drho.numpy().astype(float), s.state.acc.numpy().astype(float)
 
@@ -65,6 +67,7 @@ def test_delta_bump_decays_in_time():
     rho[(kind == 0) & (r < 0.012)] = 1002.0
     s.state.rho.assign(rho)
     s.state.prs.assign(tait_pressure_np(rho, 1000.0, s.b).astype(np.float32))
+    s.refresh_packed()
     a0 = rho[kind == 0].max() - 1000.0
     s.run_steps(30)
     rho1 = s.state.rho.numpy()
@@ -83,6 +86,7 @@ def test_fourtakas_removes_hydrostatic_diffusion():
         kind = s.state.kind.numpy()
         pos = s.state.pos.numpy()
         s.state.vel.zero_()
+        s.refresh_packed()
         s._interact(1)
         drho = s.state.drho.numpy()
         # the truncated support at the free surface and walls is where Molteni-Colagrossi acts
@@ -127,6 +131,7 @@ def test_interactions_match_numpy_reference(device, lanes):
     rho = s.state.rho.numpy() * (1 + 0.003 * rng.standard_normal(s.n)).astype(np.float32)
     s.state.pos.assign(pos)
     s.state.vel.assign(vel)
+    s.refresh_packed()
     s._rebuild()
     drho, acc = _interact(s, rho.astype(np.float64))
     prs = tait_pressure_np(rho.astype(np.float64), 1000.0, s.b)
