@@ -78,3 +78,16 @@ def test_skin_guard_stops_a_stale_list():
     s.refresh_packed()
     with pytest.raises(sph.SimulationError, match="skin"):
         s.run_steps(3)
+
+
+def test_collapsed_time_step_stops_the_run_where_it_happened():
+    # dt_collapse just under 1: the hydrostatically compressed fluid has a local sound speed above c0
+    # (eq. 20: c_a = c0 (rho_a/rho0)^3), so the first dt is below 0.999 CFL h / c0 and must stop the run
+    # at step 0 with the dt in the message (the predictor finalises dt; nothing may advance)
+    case = sph.box_case("box", 0.1, 0.06, 0.05, 0.03)
+    s = sph.Solver(case, sph.RunConfig(dim=2, dp=0.005, device="cpu", progress=False, dt_collapse=0.999))
+    pos0 = s.state.pos.numpy().copy()
+    with pytest.raises(sph.SimulationError, match=r"step 0: time step collapsed; dt = "):
+        s.run_steps(2)
+    assert s.time_now() == 0.0
+    np.testing.assert_array_equal(s.state.pos.numpy(), pos0)
