@@ -74,24 +74,29 @@ one)       # everything owed in one call: answers, 2D and 3D lane widths, throug
       --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
-compare)   # this tree's kernels against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks
-           # data pyproject.toml), same card, same call, then the 2D paper run in what is left
+compare)   # the 2D paper run (resumed from a carried checkpoint) for PAPER_LIMIT s, then this tree's kernels
+           # against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks data pyproject.toml),
+           # same card, same call, each variant only while the call has time for it
   t0=$SECONDS
   device_check 16
+  echo 32 > /tmp/best_lanes_2d
+  paper_run ${PAPER_LIMIT:-300}
   mkdir -p $OUT/prof
   P="python3 benchmarks/sph_profile.py --device cuda"
-  for tree in .gpu/base .; do
-    tag=$([ $tree = . ] && echo new || echo base)
-    (cd $tree && timeout 90 $P --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10 --out $OUT/prof/${tag}_2d.json 2>&1 | f | cut -c1-400)
-  done
-  timeout 60 $P --dim 2 --dp 0.8e-3 --lanes 1 --steps 3000 --reps 10 --out $OUT/prof/new_2d_l1.json 2>&1 | f | cut -c1-400
-  (cd .gpu/base && timeout 100 $P --dim 3 --dp 1.6e-3 --lanes 1 --steps 60 --reps 2 --out $OUT/prof/base_3d.json 2>&1 | f | cut -c1-400)
-  for lay in columns rows; do
-    timeout 100 $P --dim 3 --dp 1.6e-3 --lanes 1 --layout $lay --steps 60 --reps 2 --out $OUT/prof/new_3d_$lay.json 2>&1 | f | cut -c1-400
-  done
+  left() { echo $(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 15 )); }
+  prof() {  # prof TREE TAG TIMEOUT ARGS...: one profile, skipped when the call has no time left for it
+    local tree=$1 tag=$2 lim=$3; shift 3
+    [ $(left) -gt $lim ] || { echo "skip $tag: $(left) s left"; return; }
+    (cd $tree && timeout $lim $P "$@" --out $OUT/prof/$tag.json 2>&1 | f | cut -c1-400)
+  }
+  prof .gpu/base base_2d 60 --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10
+  prof . new_2d 60 --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10
+  prof .gpu/base base_3d 90 --dim 3 --dp 1.6e-3 --lanes 1 --steps 60 --reps 2
+  prof . new_3d_columns 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout columns --steps 60 --reps 2
+  prof . new_3d_rows 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --steps 60 --reps 2
+  prof . new_3d_rows_cell0.5 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --set grid_cell_factor=0.5 --steps 60 --reps 2
+  prof . new_2d_l1 45 --dim 2 --dp 0.8e-3 --lanes 1 --steps 3000 --reps 10
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
-  echo 32 > /tmp/best_lanes_2d
-  paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)
   paper_run ${CALL_LIMIT:-590}

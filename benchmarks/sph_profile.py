@@ -10,6 +10,7 @@ is the stage's device time plus its graph-node overhead, not Python launch laten
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -94,9 +95,20 @@ def main():
     ap.add_argument("--skin-h", type=float, default=None, help="Verlet skin in h (default: solver's)")
     ap.add_argument("--rebuild", default=None, help="list rebuild interval (default: solver's)")
     ap.add_argument("--layout", default=None, choices=("auto", "rows", "columns"), help="neighbour-list layout")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="any other RunConfig field (number or word), repeatable: --set grid_cell_factor=0.5")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     extra = {"nbr_layout": a.layout} if a.layout else {}
+    fields = {f.name for f in dataclasses.fields(sph.RunConfig)}
+    for item in a.set:
+        key, sep, val = item.partition("=")
+        if not sep or key not in fields:
+            ap.error(f"--set {item!r}: expected FIELD=VALUE with FIELD a RunConfig field")
+        try:
+            extra[key] = json.loads(val)
+        except json.JSONDecodeError:
+            extra[key] = val
     rows = []
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:

@@ -54,6 +54,7 @@ class RunConfig:
     lanes: int | None = None         # threads per particle in the interaction pass: 1 = one thread per particle,
                                      # > 1 = one block of `lanes` threads per particle (tile reductions);
                                      # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_profile.py)
+    grid_cell_factor: float = 1.0    # hash-grid cell = factor * list radius (0.5: 5^3 smaller cells per query, fewer candidates)
     nbr_layout: str = "auto"         # list layout: "columns" (entry k of particle i at [k, i]), "rows" ([i, k]),
                                      # "auto" -> columns for one thread per particle, rows for the tiled kernel
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
@@ -85,6 +86,8 @@ class RunConfig:
             raise ValueError("gauge_rate_hz must be >= 1000 Hz")
         if self.lanes is not None and (int(self.lanes) != self.lanes or not 1 <= self.lanes <= 256):
             raise ValueError(f"lanes must be an integer in [1, 256], got {self.lanes}")
+        if not 0.25 <= self.grid_cell_factor <= 1.0:
+            raise ValueError(f"grid_cell_factor must be in [0.25, 1], got {self.grid_cell_factor}")
         if self.nbr_layout not in ("auto", "rows", "columns"):
             raise ValueError(f"nbr_layout must be 'auto', 'rows' or 'columns', got {self.nbr_layout!r}")
         if self.rebuild not in ("auto", "conditional"):

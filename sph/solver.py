@@ -175,11 +175,15 @@ class Solver:
                   outputs=[st.prs], device=dev)
         self.refresh_packed()
 
-        # hash grid: cell = list radius; ~ (extent / r_list) cells per axis, hashed
+        # hash grid: cell = grid_cell_factor x list radius; ~ (extent / cell) cells per axis, hashed. A query of
+        # radius r_list spans up to ceil(2 / factor) + 1 cells per axis; fewer distinct hash rows than that
+        # along an axis would return a particle twice
+        self.grid_cell = cell = cfg.grid_cell_factor * r_list
+        span = int(math.ceil(2.0 / cfg.grid_cell_factor)) + 1
         ext = np.ptp(ref, axis=0) + 4 * r_list
-        dims = [max(4, min(256, int(ext[k] / r_list) + 4)) for k in range(3)]
+        dims = [max(span + 1, min(256, int(ext[k] / cell) + 2 * span - 2)) for k in range(3)]
         if dim == 2:
-            dims[1] = 4     # y == 0: query touches 3 y-cells; >= 3 distinct hash rows avoid duplicates
+            dims[1] = span + 1     # y == 0: the query touches `span` y-cells
         self.grid = wp.HashGrid(*dims, device=dev)
         self.grid.reserve(n)
         self._tmp_vec = wp.zeros(n, dtype=wp.vec3, device=dev)
@@ -213,7 +217,7 @@ class Solver:
 
     def _rebuild(self):
         st, m = self.state, self.model
-        self.grid.build(st.pos, m.params.r_list)
+        self.grid.build(st.pos, self.grid_cell)
         wp.launch(_nb.build_lists, self.n,
                   inputs=[m.params, self.grid.id, st.pos, st.kind],
                   outputs=[st.nbr, st.nbr_count, st.pos_build, st.rebuild_flag, st.n_rebuilds,
@@ -288,7 +292,7 @@ class Solver:
         """Reorder all per-particle arrays by hash-grid cell (device gathers, no host copies)."""
         st = self.state
         dev = self.device
-        self.grid.build(st.pos, self.model.params.r_list)
+        self.grid.build(st.pos, self.grid_cell)
         wp.launch(_nb.cell_order, self.n, inputs=[self.grid.id], outputs=[self._perm], device=dev)
         for name in ("pos", "vel", "ref", "ghost", "pos0", "vel0"):
             a = getattr(st, name)

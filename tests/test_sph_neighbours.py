@@ -9,12 +9,12 @@ from sph.neighbours import brute_force_pairs, lists_to_pairs
 wp.config.log_level = wp.LOG_WARNING
 
 
-@pytest.mark.parametrize("lanes", [1, 16])   # transposed and row-major list layouts
+@pytest.mark.parametrize("lanes,cell", [(1, 1.0), (16, 1.0), (1, 0.5)])   # both list layouts; half-size cells
 @pytest.mark.parametrize("dim", [2, 3])
-def test_lists_equal_brute_force(dim, lanes):
+def test_lists_equal_brute_force(dim, lanes, cell):
     case = sph.box_case("box", 0.1, 0.06, 0.05, 0.04, length=0.04)
     s = sph.Solver(case, sph.RunConfig(dim=dim, dp=0.005 if dim == 2 else 0.008, device="cpu", progress=False,
-                                       lanes=lanes))
+                                       lanes=lanes, grid_cell_factor=cell))
     rng = np.random.default_rng(1)
     pos = s.state.pos.numpy()
     # disorder the fluid so that distances are not lattice values
@@ -34,6 +34,7 @@ def test_lists_equal_brute_force(dim, lanes):
     diff = [p for p in got ^ ref if abs(d(p) - s.model.params.r_list) > 1e-6 * s.model.params.r_list]
     assert len(ref) > 5 * s.n    # non-trivial: several neighbours per particle
     assert diff == []
+    assert int(s.state.nbr_count.numpy().sum()) == len(got)     # no particle listed twice
 
 
 def test_list_rebuild_follows_displacement():
