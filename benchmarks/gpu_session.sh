@@ -95,7 +95,7 @@ compare)   # the 2D paper run (resumed from a carried checkpoint) for PAPER_LIMI
   prof . new_3d_columns 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout columns --steps 60 --reps 2
   prof . new_3d_rows 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --steps 60 --reps 2
   prof . new_3d_rows_cell0.5 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --set grid_cell_factor=0.5 --steps 60 --reps 2
-  prof . new_2d_l1 45 --dim 2 --dp 0.8e-3 --lanes 1 --steps 3000 --reps 10
+  prof . new_2d_l1_l64 60 --dim 2 --dp 0.8e-3 --lanes 1,64 --steps 3000 --reps 10
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)
