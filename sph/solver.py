@@ -266,7 +266,6 @@ class Solver:
 
     def _step(self, k_in_chunk=0):
         st, m, dev = self.state, self.model, self.device
-        prm = m.params
         check_skin = False
         if self.rebuild_every is None:
             wp.capture_if(st.rebuild_flag, on_true=self._rebuild)
