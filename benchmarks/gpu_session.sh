@@ -74,28 +74,37 @@ one)       # everything owed in one call: answers, 2D and 3D lane widths, throug
       --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
-compare)   # the 2D paper run (resumed from a carried checkpoint) for PAPER_LIMIT s, then this tree's kernels
-           # against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks data pyproject.toml),
-           # same card, same call, each variant only while the call has time for it
+compare)   # this tree's kernels against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks data
+           # pyproject.toml), same card, same call: 2D variants, then the 2D paper run (resumed from a carried
+           # checkpoint) for PAPER_LIMIT s with the fastest 2D set-up, then 3D variants while the call has time
   t0=$SECONDS
   device_check 16
-  echo 32 > /tmp/best_lanes_2d
-  paper_run ${PAPER_LIMIT:-300}
   mkdir -p $OUT/prof
   P="python3 benchmarks/sph_profile.py --device cuda"
   left() { echo $(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 15 )); }
   prof() {  # prof TREE TAG TIMEOUT ARGS...: one profile, skipped when the call has no time left for it
     local tree=$1 tag=$2 lim=$3; shift 3
     [ $(left) -gt $lim ] || { echo "skip $tag: $(left) s left"; return; }
-    (cd $tree && timeout $lim $P "$@" --out $OUT/prof/$tag.json 2>&1 | f | cut -c1-400)
+    (cd $tree && timeout $lim $P "$@" --out $OUT/prof/$tag.json 2>&1 | f | cut -c1-300)
   }
-  prof .gpu/base base_2d 60 --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10
-  prof . new_2d 60 --dim 2 --dp 0.8e-3 --lanes 32 --steps 3000 --reps 10
-  prof .gpu/base base_3d 90 --dim 3 --dp 1.6e-3 --lanes 1 --steps 60 --reps 2
-  prof . new_3d_columns 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout columns --steps 60 --reps 2
-  prof . new_3d_rows 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --steps 60 --reps 2
-  prof . new_3d_rows_cell0.5 90 --dim 3 --dp 1.6e-3 --lanes 1 --layout rows --set grid_cell_factor=0.5 --steps 60 --reps 2
-  prof . new_2d_l1_l64 60 --dim 2 --dp 0.8e-3 --lanes 1,64 --steps 3000 --reps 10
+  D2="--dim 2 --dp 0.8e-3 --steps 3000 --reps 10"
+  D3="--dim 3 --dp 1.6e-3 --steps 60 --reps 2"
+  prof .gpu/base base_2d 60 $D2 --lanes 32
+  prof . new_2d 60 $D2 --lanes 32
+  prof . new_2d_scratch 90 $D2 --lanes 4,8,16 --set lane_sums=scratch
+  read ln sums < <(python3 benchmarks/pick_lanes.py $OUT/prof/new_2d*.json --sums)
+  echo "2D paper run set-up: lanes $ln, $sums"
+  [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz
+  timeout $(( ${PAPER_LIMIT:-300} )) python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
+      --wall-budget $(( ${PAPER_LIMIT:-300} - 40 )) --checkpoint /tmp/paper_ckpt.npz \
+      --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -12
+  [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
+  prof .gpu/base base_3d 90 $D3 --lanes 1
+  prof . new_3d_columns 90 $D3 --lanes 1 --layout columns
+  prof . new_3d_rows 90 $D3 --lanes 1 --layout rows
+  prof . new_3d_scratch4 90 $D3 --lanes 4 --set lane_sums=scratch
+  prof . new_3d_rows_cell0.5 90 $D3 --lanes 1 --layout rows --set grid_cell_factor=0.5
+  prof . new_2d_l1_l64 60 $D2 --lanes 1,64
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)

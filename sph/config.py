@@ -55,6 +55,8 @@ class RunConfig:
                                      # > 1 = one block of `lanes` threads per particle (tile reductions);
                                      # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_profile.py)
     grid_cell_factor: float = 1.0    # hash-grid cell = factor * list radius (0.5: 5^3 smaller cells per query, fewer candidates)
+    lane_sums: str = "tiles"         # lanes > 1: "tiles" = one block per particle, tile reductions; "scratch" = an
+                                     # ordinary launch of n x lanes threads, partial sums combined by a second kernel
     nbr_layout: str = "auto"         # list layout: "columns" (entry k of particle i at [k, i]), "rows" ([i, k]),
                                      # "auto" -> columns for one thread per particle, rows for the tiled kernel
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
@@ -88,6 +90,8 @@ class RunConfig:
             raise ValueError(f"lanes must be an integer in [1, 256], got {self.lanes}")
         if not 0.25 <= self.grid_cell_factor <= 1.0:
             raise ValueError(f"grid_cell_factor must be in [0.25, 1], got {self.grid_cell_factor}")
+        if self.lane_sums not in ("tiles", "scratch"):
+            raise ValueError(f"lane_sums must be 'tiles' or 'scratch', got {self.lane_sums!r}")
         if self.nbr_layout not in ("auto", "rows", "columns"):
             raise ValueError(f"nbr_layout must be 'auto', 'rows' or 'columns', got {self.nbr_layout!r}")
         if self.rebuild not in ("auto", "conditional"):

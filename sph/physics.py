@@ -44,6 +44,7 @@ from .neighbours import nbr_at
 
 
 vec10 = wp.types.vector(length=10, dtype=float)
+vec11 = wp.types.vector(length=11, dtype=float)
 
 
 @wp.struct
@@ -241,3 +242,71 @@ def interact_tiled(
         w = pr[i][3]
         particle_rates(prm, i, t, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt,
                        want_shift, acc, drho, shift, dt_min)
+
+
+@wp.kernel
+def interact_lanes(
+    prm: Params,
+    lanes: int,
+    pr: wp.array(dtype=wp.vec4),
+    vp: wp.array(dtype=wp.vec4),
+    mass: wp.array(dtype=float),
+    mat: wp.array(dtype=int),
+    mat_rho0: wp.array(dtype=float),
+    mat_c0: wp.array(dtype=float),
+    mat_b: wp.array(dtype=float),
+    mat_gamma: wp.array(dtype=float),
+    nbr: wp.array2d(dtype=int),
+    nbr_count: wp.array(dtype=int),
+    want_shift: int,
+    part: wp.array(dtype=vec11),
+):
+    """`lanes` threads per particle in an ordinary launch (n x lanes threads, full blocks): lane l of
+    particle i sums list entries l, l + lanes, ... and stores its partial sums in part[i lanes + l];
+    combine_lanes adds them in lane order (deterministic, no atomics)."""
+    t = wp.tid()
+    i = t // lanes
+    lane = t - i * lanes
+    s = neighbour_sums(prm, i, lane, lanes, pr, vp, mass, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
+                       nbr, nbr_count, want_shift)
+    part[t] = vec11(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
+                    s.near_bound, s.visc_max)
+
+
+@wp.kernel
+def combine_lanes(
+    prm: Params,
+    lanes: int,
+    part: wp.array(dtype=vec11),
+    pr: wp.array(dtype=wp.vec4),
+    mat: wp.array(dtype=int),
+    mat_rho0: wp.array(dtype=float),
+    mat_c0: wp.array(dtype=float),
+    mat_gamma: wp.array(dtype=float),
+    want_dt: int,
+    want_shift: int,
+    acc: wp.array(dtype=wp.vec3),
+    drho: wp.array(dtype=float),
+    shift: wp.array(dtype=wp.vec3),
+    dt_min: wp.array(dtype=float),
+):
+    """Per particle: the lanes' partial sums of interact_lanes, then particle_rates."""
+    i = wp.tid()
+    tot = vec11()
+    vmax = float(0.0)
+    for lane in range(lanes):
+        q = part[i * lanes + lane]
+        tot += q
+        vmax = wp.max(vmax, q[10])
+    t = PairSums()
+    t.acc = wp.vec3(tot[0], tot[1], tot[2])
+    t.drho = tot[3]
+    t.ddiff = tot[4]
+    t.gradc = wp.vec3(tot[5], tot[6], tot[7])
+    t.divr = tot[8]
+    t.near_bound = tot[9]
+    t.visc_max = vmax
+    m = mat[i]
+    w = pr[i][3]
+    particle_rates(prm, i, t, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
+                   acc, drho, shift, dt_min)

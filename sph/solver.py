@@ -190,6 +190,8 @@ class Solver:
         self._tmp_flt = wp.zeros(n, dtype=float, device=dev)
         self._tmp_int = wp.zeros(n, dtype=int, device=dev)
         self._perm = wp.zeros(n, dtype=int, device=dev)
+        if self.lanes > 1 and cfg.lane_sums == "scratch":
+            self._lane_part = wp.zeros(n * self.lanes, dtype=_phys.vec11, device=dev)   # partial sums per lane
         # Verlet-list rebuild policy. CPU / eager: on-device displacement flag + wp.capture_if (adaptive).
         # CUDA graphs: every `fallback_rebuild_every` steps with an on-device skin guard, because a graph
         # whose conditional node holds HashGrid.build failed to instantiate on the H200 used here
@@ -229,7 +231,18 @@ class Solver:
                             m.mat_rho0, m.mat_c0, m.mat_b, m.mat_gamma, st.nbr, st.nbr_count,
                             want_dt, 1 if (self.cfg.shifting and not want_dt) else 0],
                     outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
-        if self.lanes > 1:
+        if self.lanes > 1 and self.cfg.lane_sums == "scratch":
+            want_shift = args["inputs"][-1]
+            L = self.lanes
+            wp.launch(_phys.interact_lanes, self.n * L,
+                      inputs=[m.params, L, st.pr, st.vp, st.mass, st.mat, m.mat_rho0, m.mat_c0, m.mat_b,
+                              m.mat_gamma, st.nbr, st.nbr_count, want_shift],
+                      outputs=[self._lane_part], device=self.device)
+            wp.launch(_phys.combine_lanes, self.n,
+                      inputs=[m.params, L, self._lane_part, st.pr, st.mat, m.mat_rho0, m.mat_c0, m.mat_gamma,
+                              want_dt, want_shift],
+                      outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
+        elif self.lanes > 1:
             wp.launch_tiled(_phys.interact_tiled, dim=[self.n], block_dim=self.lanes, **args)
         else:
             wp.launch(_phys.interact, self.n, **args)

@@ -115,12 +115,13 @@ def _devices():
     return [str(d) for d in wp.get_devices()]
 
 
-@pytest.mark.parametrize("lanes", [1, 16])
+@pytest.mark.parametrize("lanes,sums", [(1, "tiles"), (16, "tiles"), (8, "scratch")])
 @pytest.mark.parametrize("device", _devices())
-def test_interactions_match_numpy_reference(device, lanes):
+def test_interactions_match_numpy_reference(device, lanes, sums):
     # one interaction pass on a disordered, moving, non-uniform-density particle set; lanes = 1 is the
-    # thread-per-particle kernel, 16 the tiled one (a block per particle; one lane wide on the CPU)
-    s = _lattice_solver(dict(delta=0.1, visc_alpha=0.07, lanes=lanes), device=device)
+    # thread-per-particle kernel, 16 the tiled one (a block per particle; one lane wide on the CPU),
+    # 8 "scratch" splits each list over 8 threads on every device (partial sums combined by a second kernel)
+    s = _lattice_solver(dict(delta=0.1, visc_alpha=0.07, lanes=lanes, lane_sums=sums), device=device)
     rng = np.random.default_rng(3)
     pos = s.state.pos.numpy()
     kind = s.state.kind.numpy()
