@@ -25,6 +25,8 @@ class Params:
     dim: int
     h: float                 # smoothing length [m]
     ad: float                # Wendland alpha_D [1/m^dim]
+    inv_h: float             # 1 / h [1/m]
+    wf_coef: float           # -5 alpha_D / h^2: grad W = wf_coef (1 - q/2)^3 r_ab (kernels.py) [1/m^(dim+2)]
     cfl: float
     visc_alpha: float        # Monaghan alpha
     eta2: float              # 0.01 h^2

@@ -38,7 +38,6 @@ from __future__ import annotations
 import warp as wp
 
 from .eos import sound_speed
-from .kernels import wendland_f
 from .model import Params, pack_pr, pack_vp, unpack_xyz
 from .neighbours import nbr_at
 
@@ -61,11 +60,12 @@ class PairSums:
 
 
 @wp.func
-def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: float, pri: float,
-              c0i: float, rho0i: float, bi: float, gammai: float, fluid_i: bool, want_shift: int,
+def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: float, inv_rhoi: float, pri: float,
+              c0i: float, rho0i: float, bi: float, gammai: float, dcoef: float, fluid_i: bool, want_shift: int,
               pr: wp.array(dtype=wp.vec4), vp: wp.array(dtype=wp.vec4), mass: wp.array(dtype=float),
               mat: wp.array(dtype=int), mat_c0: wp.array(dtype=float)):
-    """Add neighbour j's terms of eqs. 9, 11 (and shifting) for particle i (module doc)."""
+    """Add neighbour j's terms of eqs. 9, 11 (and shifting) for particle i (module doc).
+    dcoef = 2 delta h c0_i (eq. 11); inv_rhoi = 1 / rho_i; one reciprocal of rho_j per pair."""
     out = s
     h = prm.h
     prj = pr[j]
@@ -73,11 +73,13 @@ def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: 
     r2 = wp.dot(rij, rij)
     if r2 >= 4.0 * h * h or r2 < 1.0e-18:
         return out
-    fac = wendland_f(wp.sqrt(r2) / h, prm.ad, h)
+    t = 1.0 - 0.5 * wp.sqrt(r2) * prm.inv_h
+    fac = prm.wf_coef * t * t * t              # = wendland_f(r / h): -5 alpha_D (1 - q/2)^3 / h^2
     gw = rij * fac
     vpj = vp[j]
     vij = vi - unpack_xyz(vpj)
     rhoj = wp.abs(prj[3])
+    inv_rhoj = 1.0 / rhoj
     mj = prm.mass0
     c0j = c0i
     if prm.uniform_mat == 0:
@@ -88,7 +90,7 @@ def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: 
         vr = wp.dot(vij, rij)
         mu = h * vr / (r2 + prm.eta2)
         out.visc_max = wp.max(out.visc_max, wp.abs(mu))
-        pterm = (pri + vpj[3]) / (rhoi * rhoj)
+        pterm = (pri + vpj[3]) * inv_rhoi * inv_rhoj
         if vr < 0.0:
             cbar = 0.5 * (c0i + c0j)
             pterm += -prm.visc_alpha * cbar * mu / (0.5 * (rhoi + rhoj))
@@ -102,9 +104,9 @@ def pair_sums(prm: Params, s: PairSums, j: int, pi: wp.vec3, vi: wp.vec3, rhoi: 
                 zab = rij[2]
                 psi -= rho0i * (wp.pow(1.0 + rho0i * (-prm.gravity[2]) * zab / bi, 1.0 / gammai) - 1.0)
             # (r_ba . grad_a W_ab)/|r_ab|^2 = -fac   (diffusive sign, see module doc)
-            out.ddiff += 2.0 * prm.delta * h * c0i * psi * (-fac) * mj / rhoj
+            out.ddiff += dcoef * psi * (-fac) * mj * inv_rhoj
         if want_shift != 0:
-            vj = mj / rhoj
+            vj = mj * inv_rhoj
             out.gradc += gw * vj
             out.divr -= vj * wp.dot(rij, gw)
     return out
@@ -121,11 +123,13 @@ def neighbour_sums(prm: Params, i: int, first: int, stride: int,
     pri4, vpi4 = pr[i], vp[i]
     pi, vi, rhoi, pri = unpack_xyz(pri4), unpack_xyz(vpi4), wp.abs(pri4[3]), vpi4[3]
     c0i, rho0i, bi, gammai = mat_c0[m], mat_rho0[m], mat_b[m], mat_gamma[m]
+    inv_rhoi = 1.0 / rhoi
+    dcoef = 2.0 * prm.delta * prm.h * c0i
     fluid_i = pri4[3] > 0.0
     s = PairSums()
     for k in range(first, nbr_count[i], stride):
-        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, pri, c0i, rho0i, bi, gammai, fluid_i,
-                      want_shift, pr, vp, mass, mat, mat_c0)
+        s = pair_sums(prm, s, nbr_at(prm, nbr, i, k), pi, vi, rhoi, inv_rhoi, pri, c0i, rho0i, bi, gammai, dcoef,
+                      fluid_i, want_shift, pr, vp, mass, mat, mat_c0)
     return s
 
 

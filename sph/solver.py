@@ -101,6 +101,8 @@ class Solver:
         prm.dim = dim
         prm.h = h
         prm.ad = alpha_d(dim, h)
+        prm.inv_h = 1.0 / h
+        prm.wf_coef = -5.0 * prm.ad / (h * h)
         prm.cfl = cfg.cfl
         prm.visc_alpha = cfg.visc_alpha
         prm.eta2 = 0.01 * h * h
