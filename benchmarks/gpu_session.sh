@@ -93,10 +93,11 @@ compare)   # this tree's kernels against the last commit's (.gpu/base: git archi
   prof . new_2d 60 $D2 --lanes 32
   prof . new_2d_scratch 90 $D2 --lanes 4,8,16 --set lane_sums=scratch
   read ln sums < <(python3 benchmarks/pick_lanes.py $OUT/prof/new_2d*.json --sums)
-  echo "2D paper run set-up: lanes $ln, $sums"
+  pl=${PAPER_LIMIT:-$(( $(left) - 150 < 300 ? $(left) - 150 : 300 ))}   # keep ~150 s for the 3D pair
+  echo "2D paper run set-up: lanes $ln, $sums, $pl s"
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz
-  timeout $(( ${PAPER_LIMIT:-300} )) python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
-      --wall-budget $(( ${PAPER_LIMIT:-300} - 40 )) --checkpoint /tmp/paper_ckpt.npz \
+  timeout $pl python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
+      --wall-budget $(( pl - 40 )) --checkpoint /tmp/paper_ckpt.npz \
       --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -12
   [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
   prof .gpu/base base_3d 90 $D3 --lanes 1
