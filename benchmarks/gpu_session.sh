@@ -78,7 +78,7 @@ compare)   # this tree's kernels against the last commit's (.gpu/base: git archi
            # pyproject.toml), same card, same call: 2D variants, then the 2D paper run (resumed from a carried
            # checkpoint) for PAPER_LIMIT s with the fastest 2D set-up, then 3D variants while the call has time
   t0=$SECONDS
-  device_check 16
+  [ -n "$SKIP_DEVICE_CHECK" ] || device_check 16
   mkdir -p $OUT/prof
   P="python3 benchmarks/sph_profile.py --device cuda"
   left() { echo $(( ${CALL_LIMIT:-590} - (SECONDS - t0) - 15 )); }
