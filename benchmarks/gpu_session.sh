@@ -89,17 +89,21 @@ compare)   # this tree's kernels against the last commit's (.gpu/base: git archi
   }
   D2="--dim 2 --dp 0.8e-3 --steps 3000 --reps 10"
   D3="--dim 3 --dp 1.6e-3 --steps 60 --reps 2"
-  prof .gpu/base base_2d 60 $D2 --lanes 32
-  prof . new_2d 60 $D2 --lanes 32
-  prof . new_2d_scratch 90 $D2 --lanes 4,8,16 --set lane_sums=scratch
+  prof .gpu/base base_2d 45 $D2 --lanes 32
+  prof . new_2d 45 $D2 --lanes 32
+  prof . new_2d_scratch 75 $D2 --lanes 4,8,16 --set lane_sums=scratch
   read ln sums < <(python3 benchmarks/pick_lanes.py $OUT/prof/new_2d*.json --sums)
   pl=${PAPER_LIMIT:-$(( $(left) - 150 < 300 ? $(left) - 150 : 300 ))}   # keep ~150 s for the 3D pair
   echo "2D paper run set-up: lanes $ln, $sums, $pl s"
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz
-  timeout $pl python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
-      --wall-budget $(( pl - 40 )) --checkpoint /tmp/paper_ckpt.npz \
-      --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -12
-  [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
+  if [ $pl -ge 60 ]; then
+    timeout $pl python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
+        --wall-budget $(( pl - 40 )) --checkpoint /tmp/paper_ckpt.npz \
+        --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -12
+    [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
+  else
+    echo "skip the paper run: $pl s"
+  fi
   prof .gpu/base base_3d 90 $D3 --lanes 1
   prof . new_3d_columns 90 $D3 --lanes 1 --layout columns
   prof . new_3d_rows 90 $D3 --lanes 1 --layout rows
