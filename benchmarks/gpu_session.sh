@@ -74,7 +74,7 @@ one)       # everything owed in one call: answers, 2D and 3D lane widths, throug
       --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   paper_run $(( ${CALL_LIMIT:-590} - (SECONDS - t0) ))
   ;;
-compare)   # this tree's kernels against the last commit's (.gpu/base: git archive HEAD sph sloshing benchmarks data
+compare)   # this tree's kernels against a baseline tree (.gpu/base: git archive <commit> sph sloshing benchmarks data
            # pyproject.toml), same card, same call: 2D variants, then the 2D paper run (resumed from a carried
            # checkpoint) for PAPER_LIMIT s with the fastest 2D set-up, then 3D variants while the call has time
   t0=$SECONDS
