@@ -35,7 +35,9 @@ def rest_run(device=None, dp=RES["dp"], coefsound=RES["coefsound"], settle=RES["
     return means / p_hs, p_hs, s.summary()
 
 
-# measured here (CPU, dp 5 mm, coefsound 20): DBC +0.57 ... +1.47 %, mDBC -0.03 ... +0.51 % per window
+# measured here (CPU, dp 5 mm, coefsound 20), per window: DBC +0.59 ... +1.75 %, mDBC -0.05 ... +0.48 %. The DBC
+# figures after 1 s move by up to 0.3 points with the summation order alone (lanes 1 against scratch lanes 3:
+# +1.75 vs +1.64 % peak; the kernels before the packed records gave +1.47 %)
 @pytest.mark.parametrize("boundary", ["dbc", "mdbc"])
 def test_rest_hydrostatic_p1(boundary):
     rel, p_hs, summary = rest_run(boundary=boundary)
