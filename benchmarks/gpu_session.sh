@@ -41,9 +41,11 @@ paper_run() {
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
   local budget=$(( $1 - (SECONDS - t0) - 45 ))
   timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $(cat /tmp/best_lanes_2d) \
+      --lane-sums $(cat /tmp/best_sums_2d 2>/dev/null || echo tiles) \
       --wall-budget $budget --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 \
       | f | tee $OUT/paper.log | tail -30
-  [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/   # brings the restart file home (carry it as .gpu/paper_ckpt.npz)
+  # an unfinished run brings its restart file home (carry it as .gpu/paper_ckpt.npz)
+  [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
 }
 case $phase in
 mini)      # the least useful session: CUDA vs CPU answers, 2D lane widths at the paper resolution
@@ -93,17 +95,10 @@ compare)   # this tree's kernels against a baseline tree (.gpu/base: git archive
   prof . new_2d 45 $D2 --lanes 32
   prof . new_2d_scratch 75 $D2 --lanes 4,8,16 --set lane_sums=scratch
   read ln sums < <(python3 benchmarks/pick_lanes.py $OUT/prof/new_2d*.json --sums)
+  echo $ln > /tmp/best_lanes_2d; echo $sums > /tmp/best_sums_2d; touch /tmp/dev_checked
   pl=${PAPER_LIMIT:-$(( $(left) - 150 < 300 ? $(left) - 150 : 300 ))}   # keep ~150 s for the 3D pair
   echo "2D paper run set-up: lanes $ln, $sums, $pl s"
-  [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz
-  if [ $pl -ge 60 ]; then
-    timeout $pl python3 benchmarks/paper_run.py --device cuda --lanes $ln --lane-sums $sums \
-        --wall-budget $(( pl - 40 )) --checkpoint /tmp/paper_ckpt.npz \
-        --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 | f | tee $OUT/paper.log | tail -12
-    [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
-  else
-    echo "skip the paper run: $pl s"
-  fi
+  if [ $pl -ge 60 ]; then paper_run $pl; else echo "skip the paper run: $pl s"; fi
   prof .gpu/base base_3d 90 $D3 --lanes 1
   prof . new_3d_columns 90 $D3 --lanes 1 --layout columns
   prof . new_3d_rows 90 $D3 --lanes 1 --layout rows

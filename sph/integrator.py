@@ -131,8 +131,6 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
         p = pos0[i] + (v0 + v1) * (0.5 * d)
         if prm.shift_a > 0.0:
             p = p - shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
-        pos[i] = p
-        vel[i] = v1
         rho0i = mat_rho0[m]
         if not (wp.isfinite(p) and wp.isfinite(v1) and wp.isfinite(r)):
             raise_error(err, err_pos, err_time, time, step, ERR_NAN, i, p)
@@ -154,13 +152,13 @@ def corrector(prm: Params, mo: Motion, time: wp.array(dtype=wp.float64), dt: wp.
         dq = motion_sample_dq(mo, t1)
         p = rigid_pos(ref[i], q, mo.axis_z)
         v1 = rigid_vel(ref[i], q, dq, mo.axis_z)
-        pos[i] = p
-        vel[i] = v1
         if prm.mdbc == 0:
             r = wp.max(r, mat_rho0[m])
         else:
             r = rho0[i]        # mDBC: the fitted density holds through the step (refit at the next step)
     P = tait_pressure(r, mat_rho0[m], mat_b[m], mat_gamma[m])
+    pos[i] = p
+    vel[i] = v1
     rho[i] = r
     prs[i] = P
     pr[i] = pack_pr(p, r, fluid)

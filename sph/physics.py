@@ -42,7 +42,6 @@ from .model import Params, pack_pr, pack_vp, unpack_xyz
 from .neighbours import nbr_at
 
 
-vec10 = wp.types.vector(length=10, dtype=float)
 vec11 = wp.types.vector(length=11, dtype=float)
 
 
@@ -134,11 +133,36 @@ def neighbour_sums(prm: Params, i: int, first: int, stride: int,
 
 
 @wp.func
-def particle_rates(prm: Params, i: int, s: PairSums, fluid_i: bool, rhoi: float, rho0i: float, c0i: float,
-                   gammai: float, want_dt: int, want_shift: int,
+def sums_to_vec(s: PairSums):
+    """A lane's partial sums as one vector (combined across lanes by a sum, visc_max by a max)."""
+    return vec11(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
+                 s.near_bound, s.visc_max)
+
+
+@wp.func
+def sums_from_vec(tot: vec11, visc_max: float):
+    """PairSums from the lane total of sums_to_vec, with the lanes' max of visc_max."""
+    t = PairSums()
+    t.acc = wp.vec3(tot[0], tot[1], tot[2])
+    t.drho = tot[3]
+    t.ddiff = tot[4]
+    t.gradc = wp.vec3(tot[5], tot[6], tot[7])
+    t.divr = tot[8]
+    t.near_bound = tot[9]
+    t.visc_max = visc_max
+    return t
+
+
+@wp.func
+def particle_rates(prm: Params, i: int, s: PairSums, pr: wp.array(dtype=wp.vec4), mat: wp.array(dtype=int),
+                   mat_rho0: wp.array(dtype=float), mat_c0: wp.array(dtype=float), mat_gamma: wp.array(dtype=float),
+                   want_dt: int, want_shift: int,
                    acc: wp.array(dtype=wp.vec3), drho: wp.array(dtype=float), shift: wp.array(dtype=wp.vec3),
                    dt_min: wp.array(dtype=float)):
-    """Write dv/dt, drho/dt (and shifting) of particle i; fold its dt bound (eqs. 18-20) into dt_min."""
+    """Write dv/dt, drho/dt (and shifting) of particle i from its neighbour sums s; fold its dt bound
+    (eqs. 18-20) into dt_min."""
+    w = pr[i][3]
+    fluid_i = w > 0.0
     dr = s.drho
     a = wp.vec3(0.0, 0.0, 0.0)
     if fluid_i:
@@ -154,7 +178,8 @@ def particle_rates(prm: Params, i: int, s: PairSums, fluid_i: bool, rhoi: float,
     acc[i] = a
     drho[i] = dr
     if want_dt != 0:
-        cand = prm.h / (sound_speed(rhoi, rho0i, c0i, gammai) + s.visc_max)
+        m = mat[i]
+        cand = prm.h / (sound_speed(wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m]) + s.visc_max)
         if fluid_i:
             fa = wp.length(a)
             if fa > 0.0:
@@ -197,10 +222,7 @@ def interact(
     i = wp.tid()
     s = neighbour_sums(prm, i, 0, 1, pr, vp, mass, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
                        nbr, nbr_count, want_shift)
-    m = mat[i]
-    w = pr[i][3]
-    particle_rates(prm, i, s, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
-                   acc, drho, shift, dt_min)
+    particle_rates(prm, i, s, pr, mat, mat_rho0, mat_c0, mat_gamma, want_dt, want_shift, acc, drho, shift, dt_min)
 
 
 @wp.kernel
@@ -228,24 +250,12 @@ def interact_tiled(
     i, lane = wp.tid()
     s = neighbour_sums(prm, i, lane, wp.block_dim(), pr, vp, mass, mat, mat_rho0, mat_c0,
                        mat_b, mat_gamma, nbr, nbr_count, want_shift)
-    part = vec10(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
-                 s.near_bound)
-    tot = wp.tile_sum(wp.tile(part, preserve_type=True))[0]
+    tot = wp.tile_sum(wp.tile(sums_to_vec(s), preserve_type=True))[0]
     vmax_lane = s.visc_max + 0.0       # a value, not a struct-field reference, for wp.tile
     vmax = wp.tile_max(wp.tile(vmax_lane))[0]
     if lane == 0:
-        t = PairSums()
-        t.acc = wp.vec3(tot[0], tot[1], tot[2])
-        t.drho = tot[3]
-        t.ddiff = tot[4]
-        t.gradc = wp.vec3(tot[5], tot[6], tot[7])
-        t.divr = tot[8]
-        t.near_bound = tot[9]
-        t.visc_max = vmax
-        m = mat[i]
-        w = pr[i][3]
-        particle_rates(prm, i, t, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt,
-                       want_shift, acc, drho, shift, dt_min)
+        particle_rates(prm, i, sums_from_vec(tot, vmax), pr, mat, mat_rho0, mat_c0, mat_gamma, want_dt, want_shift,
+                       acc, drho, shift, dt_min)
 
 
 @wp.kernel
@@ -273,8 +283,7 @@ def interact_lanes(
     lane = t - i * lanes
     s = neighbour_sums(prm, i, lane, lanes, pr, vp, mass, mat, mat_rho0, mat_c0, mat_b, mat_gamma,
                        nbr, nbr_count, want_shift)
-    part[t] = vec11(s.acc[0], s.acc[1], s.acc[2], s.drho, s.ddiff, s.gradc[0], s.gradc[1], s.gradc[2], s.divr,
-                    s.near_bound, s.visc_max)
+    part[t] = sums_to_vec(s)
 
 
 @wp.kernel
@@ -302,15 +311,5 @@ def combine_lanes(
         q = part[i * lanes + lane]
         tot += q
         vmax = wp.max(vmax, q[10])
-    t = PairSums()
-    t.acc = wp.vec3(tot[0], tot[1], tot[2])
-    t.drho = tot[3]
-    t.ddiff = tot[4]
-    t.gradc = wp.vec3(tot[5], tot[6], tot[7])
-    t.divr = tot[8]
-    t.near_bound = tot[9]
-    t.visc_max = vmax
-    m = mat[i]
-    w = pr[i][3]
-    particle_rates(prm, i, t, w > 0.0, wp.abs(w), mat_rho0[m], mat_c0[m], mat_gamma[m], want_dt, want_shift,
+    particle_rates(prm, i, sums_from_vec(tot, vmax), pr, mat, mat_rho0, mat_c0, mat_gamma, want_dt, want_shift,
                    acc, drho, shift, dt_min)

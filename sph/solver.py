@@ -229,12 +229,12 @@ class Solver:
 
     def _interact(self, want_dt):
         st, m = self.state, self.model
+        want_shift = 1 if (self.cfg.shifting and not want_dt) else 0
         args = dict(inputs=[m.params, st.pr, st.vp, st.mass, st.mat,
                             m.mat_rho0, m.mat_c0, m.mat_b, m.mat_gamma, st.nbr, st.nbr_count,
-                            want_dt, 1 if (self.cfg.shifting and not want_dt) else 0],
+                            want_dt, want_shift],
                     outputs=[st.acc, st.drho, st.shift, st.dt_min], device=self.device)
         if self.lanes > 1 and self.cfg.lane_sums == "scratch":
-            want_shift = args["inputs"][-1]
             L = self.lanes
             wp.launch(_phys.interact_lanes, self.n * L,
                       inputs=[m.params, L, st.pr, st.vp, st.mass, st.mat, m.mat_rho0, m.mat_c0, m.mat_b,
