@@ -11,7 +11,8 @@ Resolution: dp = 4 mm (13 particles over the 52.5 mm depth) with the paper's coe
 
 Measured here (dp 4 mm, DBC, 2D, CPU), error vs 1.1001 Hz: coefsound 20 +5.04 % (also +5.03 % at
 dp 3 mm), 40 +3.32 %, 60 +0.47 % (+0.66 % with the packed-record kernels of 3cd4d02 ff., same step count;
-round-off or not is not settled yet); mDBC walls at coefsound 20 +3.89 %; Fourtakas' density diffusion
+the same kernels with only the summation order changed, lane_sums scratch with 3 lanes: +0.47 %,
+1.1052 Hz, so the 0.19-point spread is round-off); mDBC walls at coefsound 20 +3.89 %; Fourtakas' density diffusion
 at coefsound 20 +4.00 %. The error follows the sound speed, not dp. Looked for, at rest (p25-rest,
 dp 4 mm, first 1-2 s): the DBC wall gap does not widen (first fluid layer at 0.50 dp from the wall
 at coefsound 20 and 60); the Molteni-Colagrossi delta term lifts the top layer by 0.62 mm/s at
