@@ -96,28 +96,31 @@ compare)   # this tree's kernels against a baseline tree (.gpu/base: git archive
   prof . new_2d_scratch 75 $D2 --lanes 4,8,16 --set lane_sums=scratch
   read ln sums < <(python3 benchmarks/pick_lanes.py $OUT/prof/new_2d*.json --sums)
   echo $ln > /tmp/best_lanes_2d; echo $sums > /tmp/best_sums_2d; touch /tmp/dev_checked
-  pl=${PAPER_LIMIT:-$(( $(left) - 150 < 300 ? $(left) - 150 : 300 ))}   # keep ~150 s for the 3D pair
+  pl=${PAPER_LIMIT:-$(( $(left) - 200 < 280 ? $(left) - 200 : 280 ))}   # keep ~200 s for the 3D variants
   echo "2D paper run set-up: lanes $ln, $sums, $pl s"
   if [ $pl -ge 60 ]; then paper_run $pl; else echo "skip the paper run: $pl s"; fi
-  prof .gpu/base base_3d 90 $D3 --lanes 1
-  prof . new_3d_columns 90 $D3 --lanes 1 --layout columns
-  prof . new_3d_rows 90 $D3 --lanes 1 --layout rows
-  prof . new_3d_scratch4 90 $D3 --lanes 4 --set lane_sums=scratch
-  prof . new_3d_rows_cell0.5 90 $D3 --lanes 1 --layout rows --set grid_cell_factor=0.5
+  prof .gpu/base base_3d 80 $D3 --lanes 1
+  prof . new_3d_columns 80 $D3 --lanes 1 --layout columns
+  prof . new_3d_rows 80 $D3 --lanes 1 --layout rows
+  prof . new_3d_scratch4 80 $D3 --lanes 4 --set lane_sums=scratch
+  python3 benchmarks/pick_lanes.py $OUT/prof/new_3d*.json --throughput-args 3 > /tmp/best_args_3d
+  prof . new_3d_rows_cell0.5 80 $D3 --lanes 1 --layout rows --set grid_cell_factor=0.5
   prof . new_2d_l1_l64 60 $D2 --lanes 1,64
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)
   paper_run ${CALL_LIMIT:-590}
   ;;
-sweep)     # 3D lane-width check at 2 M particles (if not done), then throughput vs particle count to >= 5 M
-  [ -f /tmp/best_lanes_3d ] || lane_check 3 1.6e-3 1,16,32 100 3
-  # a thinner Verlet skin (fewer list entries: (2.15/2.3)^3 = 0.82) against more frequent rebuilds
-  timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 --lanes $(cat /tmp/best_lanes_3d) \
-      --skin-h 0.15 --rebuild 5 --steps 100 --reps 3 --out $OUT/profile_3d_skin0.15.json 2>&1 | f
+sweep)     # throughput vs particle count, 10 k to 5 M, with the fastest set-ups of a compare call (if one ran on this
+           # machine), then a thinner Verlet skin in 3D
   timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda \
-      --lanes2d $(cat /tmp/best_lanes_2d 2>/dev/null || echo 1) --lanes3d $(cat /tmp/best_lanes_3d) \
+      --lanes2d $(cat /tmp/best_lanes_2d 2>/dev/null || echo 32) --set2d lane_sums=$(cat /tmp/best_sums_2d 2>/dev/null || echo tiles) \
+      $(cat /tmp/best_args_3d 2>/dev/null || echo --lanes3d 1) \
       --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
+  # a thinner Verlet skin (fewer list entries: (2.15/2.3)^3 = 0.82) against more frequent rebuilds
+  timeout 100 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 \
+      $(sed 's/--lanes3d/--lanes/; s/--set3d nbr_layout=/--layout /; s/--set3d/--set/g' /tmp/best_args_3d 2>/dev/null || echo --lanes 1) \
+      --skin-h 0.15 --rebuild 5 --steps 60 --reps 2 --out $OUT/profile_3d_skin0.15.json 2>&1 | f
   ;;
 esac
 echo "kernel cache: $(ls /tmp/kcache | wc -l) module variants ($(ls .gpu/kcache 2>/dev/null | wc -l) carried)"

@@ -1,12 +1,19 @@
 """Print the fastest interaction set-up (steps/s) in sph_profile.py JSON files: "LANES" or, with --sums,
-"LANES SUMS" (RunConfig.lane_sums). Prints 1 (tiles) if none ran.
+"LANES SUMS" (RunConfig.lane_sums), or, with --throughput-args D, the sph_throughput.py options for
+dimension D ("--lanesD LANES --setD FIELD=VALUE ..."). Prints lanes 1 (tiles) if none ran.
 
-    python benchmarks/pick_lanes.py prof_a.json [prof_b.json ...] [--sums]
+    python benchmarks/pick_lanes.py prof_a.json [prof_b.json ...] [--sums | --throughput-args 3]
 """
 import json
 import sys
 
-files = [a for a in sys.argv[1:] if not a.startswith("--")]
+args = sys.argv[1:]
+dim = None
+if "--throughput-args" in args:
+    i = args.index("--throughput-args")
+    dim = args[i + 1]
+    del args[i:i + 2]
+files = [a for a in args if not a.startswith("--")]
 rows = []
 for f in files:
     try:
@@ -14,5 +21,12 @@ for f in files:
     except (OSError, ValueError):
         pass
 best = max(rows, key=lambda r: r["steps_per_s"]) if rows else {"lanes": 1}
-sums = best.get("config_overrides", {}).get("lane_sums", "tiles")
-print(f"{best['lanes']} {sums}" if "--sums" in sys.argv else best["lanes"])
+over = dict(best.get("config_overrides", {}))
+if dim is not None:
+    if "nbr_layout" in best:
+        over["nbr_layout"] = best["nbr_layout"]
+    print(" ".join([f"--lanes{dim}d {best['lanes']}"] + [f"--set{dim}d {k}={v}" for k, v in over.items()]))
+elif "--sums" in args:
+    print(f"{best['lanes']} {over.get('lane_sums', 'tiles')}")
+else:
+    print(best["lanes"])

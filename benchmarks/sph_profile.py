@@ -10,7 +10,6 @@ is the stage's device time plus its graph-node overhead, not Python launch laten
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 import sys
@@ -22,6 +21,7 @@ import warp as wp  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 import sph  # noqa: E402
+from overrides import parse_sets  # noqa: E402
 from sph import integrator as _int  # noqa: E402
 
 
@@ -100,15 +100,7 @@ def main():
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     extra = {"nbr_layout": a.layout} if a.layout else {}
-    fields = {f.name for f in dataclasses.fields(sph.RunConfig)}
-    for item in a.set:
-        key, sep, val = item.partition("=")
-        if not sep or key not in fields:
-            ap.error(f"--set {item!r}: expected FIELD=VALUE with FIELD a RunConfig field")
-        try:
-            extra[key] = json.loads(val)
-        except json.JSONDecodeError:
-            extra[key] = val
+    extra.update(parse_sets(ap, a.set))
     rows = []
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:

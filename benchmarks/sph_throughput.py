@@ -24,6 +24,7 @@ import warp as wp  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 import sph  # noqa: E402
+from overrides import parse_sets  # noqa: E402
 from sph.geometry import box_case, particle_counts  # noqa: E402
 
 
@@ -46,9 +47,14 @@ def main():
     ap.add_argument("--coefh", type=float, default=1.2)
     ap.add_argument("--lanes2d", type=int, default=None, help="threads per particle in 2D (default: solver's)")
     ap.add_argument("--lanes3d", type=int, default=None, help="threads per particle in 3D (default: solver's)")
+    ap.add_argument("--set2d", action="append", default=[], metavar="FIELD=VALUE",
+                    help="any other RunConfig field for the 2D sizes, repeatable: --set2d lane_sums=scratch")
+    ap.add_argument("--set3d", action="append", default=[], metavar="FIELD=VALUE",
+                    help="the same for the 3D sizes: --set3d nbr_layout=rows")
     ap.add_argument("--out", default="benchmarks/results/sph_throughput.json")
     ap.add_argument("--order", default="size", choices=("size", "dim"), help="run order (size: small first)")
     a = ap.parse_args()
+    extra = {2: parse_sets(ap, a.set2d, "--set2d"), 3: parse_sets(ap, a.set3d, "--set3d")}
     dev = wp.get_device(a.device)
     rows = []
     jobs = [(2, int(float(x))) for x in a.sizes2d.split(",") if x] + [(3, int(float(x))) for x in a.sizes3d.split(",") if x]
@@ -58,7 +64,7 @@ def main():
         if True:
             case, dp = make_case(dim, tgt, a.coefh)
             cfg = sph.RunConfig(dim=dim, dp=dp, coefh=a.coefh, device=str(dev), progress=False, coefsound=60.0,
-                                lanes=a.lanes2d if dim == 2 else a.lanes3d)
+                                lanes=a.lanes2d if dim == 2 else a.lanes3d, **extra[dim])
             t0 = time.perf_counter()
             s = sph.Solver(case, cfg)
             s.run_steps(1)
@@ -73,7 +79,8 @@ def main():
                        coefh=a.coefh, steps=done, wall_s=round(wall, 4),
                        particle_steps_per_s=s.n * done / wall, steps_per_s=done / wall,
                        sim_time_s=s.time_now(), list_rebuilds=rebuilds, max_neighbours=s.max_nbr,
-                       setup_s=round(setup, 2), steps_per_graph=cfg.steps_per_graph, lanes=s.lanes)
+                       setup_s=round(setup, 2), steps_per_graph=cfg.steps_per_graph, lanes=s.lanes,
+                       config_overrides=extra[dim])
             rows.append(row)
             print(json.dumps(row), flush=True)
             del s
