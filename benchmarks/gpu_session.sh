@@ -108,6 +108,14 @@ compare)   # this tree's kernels against a baseline tree (.gpu/base: git archive
   prof . new_2d_l1_l64 60 $D2 --lanes 1,64
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
+finish)    # a short session: answers, the 2D paper run to its end (32 tiled lanes, the previous best), then the
+           # baseline-vs-this-tree 2D and 3D profiles of "compare" in what is left
+  t0=$SECONDS
+  device_check 16
+  echo 32 > /tmp/best_lanes_2d; echo tiles > /tmp/best_sums_2d
+  paper_run $(( ${CALL_LIMIT:-590} - 100 ))
+  SKIP_DEVICE_CHECK=1 PAPER_LIMIT=0 CALL_LIMIT=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) )) bash $0 compare | grep -v "^name\|^NVIDIA"
+  ;;
 paper)     # the 2D paper run in what is left of the call (resumes from a carried .gpu/paper_ckpt.npz)
   paper_run ${CALL_LIMIT:-590}
   ;;
