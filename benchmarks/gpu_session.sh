@@ -37,11 +37,11 @@ device_check() {
 paper_run() {
   local t0=$SECONDS
   [ -f /tmp/dev_checked ] || device_check 16
-  [ -f /tmp/best_lanes_2d ] || LANE_TIMEOUT=120 lane_check 2 0.8e-3 1,8,16,32 1500 6
   [ -f /tmp/paper_ckpt.npz ] || [ ! -f .gpu/paper_ckpt.npz ] || cp .gpu/paper_ckpt.npz /tmp/paper_ckpt.npz  # carried restart
   local budget=$(( $1 - (SECONDS - t0) - 45 ))
-  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda --lanes $(cat /tmp/best_lanes_2d) \
-      --lane-sums $(cat /tmp/best_sums_2d 2>/dev/null || echo tiles) \
+  local setup=""   # the solver's CUDA defaults unless a compare call on this machine picked a faster set-up
+  [ -f /tmp/best_lanes_2d ] && setup="--lanes $(cat /tmp/best_lanes_2d) --lane-sums $(cat /tmp/best_sums_2d 2>/dev/null || echo scratch)"
+  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda $setup \
       --wall-budget $budget --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 \
       | f | tee $OUT/paper.log | tail -30
   # an unfinished run brings its restart file home (carry it as .gpu/paper_ckpt.npz)
@@ -108,11 +108,10 @@ compare)   # this tree's kernels against a baseline tree (.gpu/base: git archive
   prof . new_2d_l1_l64 60 $D2 --lanes 1,64
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
-finish)    # a short session: answers, the 2D paper run to its end (32 tiled lanes, the previous best), then the
+finish)    # a short session: answers, the 2D paper run to its end (solver defaults), then the
            # baseline-vs-this-tree 2D and 3D profiles of "compare" in what is left
   t0=$SECONDS
   device_check 16
-  echo 32 > /tmp/best_lanes_2d; echo tiles > /tmp/best_sums_2d
   paper_run $(( ${CALL_LIMIT:-590} - 100 ))
   SKIP_DEVICE_CHECK=1 PAPER_LIMIT=0 CALL_LIMIT=$(( ${CALL_LIMIT:-590} - (SECONDS - t0) )) bash $0 compare | grep -v "^name\|^NVIDIA"
   ;;
@@ -122,12 +121,12 @@ paper)     # the 2D paper run in what is left of the call (resumes from a carrie
 sweep)     # throughput vs particle count, 10 k to 5 M, with the fastest set-ups of a compare call (if one ran on this
            # machine), then a thinner Verlet skin in 3D
   timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda \
-      --lanes2d $(cat /tmp/best_lanes_2d 2>/dev/null || echo 32) --set2d lane_sums=$(cat /tmp/best_sums_2d 2>/dev/null || echo tiles) \
-      $(cat /tmp/best_args_3d 2>/dev/null || echo --lanes3d 1) \
+      $([ -f /tmp/best_lanes_2d ] && echo --lanes2d $(cat /tmp/best_lanes_2d) --set2d lane_sums=$(cat /tmp/best_sums_2d)) \
+      $(cat /tmp/best_args_3d 2>/dev/null) \
       --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   # a thinner Verlet skin (fewer list entries: (2.15/2.3)^3 = 0.82) against more frequent rebuilds
   timeout 100 python3 benchmarks/sph_profile.py --device cuda --dim 3 --dp 1.6e-3 \
-      $(sed 's/--lanes3d/--lanes/; s/--set3d nbr_layout=/--layout /; s/--set3d/--set/g' /tmp/best_args_3d 2>/dev/null || echo --lanes 1) \
+      $(sed 's/--lanes3d/--lanes/; s/--set3d nbr_layout=/--layout /; s/--set3d/--set/g' /tmp/best_args_3d 2>/dev/null || echo --lanes 4) \
       --skin-h 0.15 --rebuild 5 --steps 60 --reps 2 --out $OUT/profile_3d_skin0.15.json 2>&1 | f
   ;;
 esac

@@ -28,14 +28,15 @@ def main():
     ap.add_argument("--device", default=None)
     ap.add_argument("--wall-budget", type=float, default=1e9)
     ap.add_argument("--lanes", type=int, default=None, help="threads per particle (default: solver's)")
-    ap.add_argument("--lane-sums", default="tiles", choices=("tiles", "scratch"), help="how lanes combine (RunConfig.lane_sums)")
+    ap.add_argument("--lane-sums", default=None, choices=("tiles", "scratch"),
+                    help="how lanes combine (RunConfig.lane_sums; default: the solver's)")
     ap.add_argument("--checkpoint", default=None, help="npz: resume from it if present; written when the budget stops the run")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     import sloshing.probes
 
     cfg = sph.RunConfig(dim=a.dim, dp=a.dp, device=a.device, progress=True, lanes=a.lanes,
-                        lane_sums=a.lane_sums)
+                        **({"lane_sums": a.lane_sums} if a.lane_sums else {}))
     t0 = time.perf_counter()
     s = sph.make_solver(a.scene, cfg)
     if a.checkpoint and os.path.exists(a.checkpoint):

@@ -27,6 +27,6 @@ if dim is not None:
         over["nbr_layout"] = best["nbr_layout"]
     print(" ".join([f"--lanes{dim}d {best['lanes']}"] + [f"--set{dim}d {k}={v}" for k, v in over.items()]))
 elif "--sums" in args:
-    print(f"{best['lanes']} {over.get('lane_sums', 'tiles')}")
+    print(f"{best['lanes']} {over.get('lane_sums', best.get('lane_sums', 'tiles'))}")   # files before 2026-12-15: tiles
 else:
     print(best["lanes"])

@@ -72,7 +72,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
         stages["mdbc boundary density"] = lambda: s._boundary_density(0.0)
     # the repeated stages move the state a little (predictor, advance_time); the solver is discarded after
     out = {k: round(_time_stage(s, f, reps), 2) for k, f in stages.items()}
-    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, skin_h=cfg.skin_h,
+    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes, lane_sums=cfg.lane_sums, skin_h=s.skin_h,
                 nbr_layout="columns" if s.model.params.nbr_transposed else "rows", config_overrides=extra,
                 rebuild_every=s.rebuild_every, particles=s.n, fluid=s.n_fluid,
                 max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,

@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 
 REQUIRED = ("device", "dim", "particles", "particle_steps_per_s")
-COLUMNS = ["source", "device", "dim", "particles", "particle_steps_per_s", "steps_per_s", "lanes", "case", "dp_m"]
+COLUMNS = ["source", "device", "dim", "particles", "particle_steps_per_s", "steps_per_s", "lanes", "setup", "case", "dp_m"]
 
 
 class ThroughputFileError(ValueError):

@@ -55,11 +55,15 @@ def main(argv=None) -> int:
 
     kw = {f.name: getattr(args, f.name) for f in dataclasses.fields(RunConfig)
           if f.name not in ("progress",) and hasattr(args, f.name)}
-    for k in ("boundary_layers", "max_neighbours", "shift_fs_threshold", "lanes"):
-        if isinstance(kw.get(k), str):
-            kw[k] = None if kw[k].lower() == "none" else (float(kw[k]) if k == "shift_fs_threshold" else int(kw[k]))
     kw["progress"] = not args.quiet
     try:
+        for f in dataclasses.fields(RunConfig):          # optional numbers ("int | None", "float | None") come as text
+            if isinstance(kw.get(f.name), str) and "None" in str(f.type) and ("int" in str(f.type) or "float" in str(f.type)):
+                v = kw[f.name]
+                try:
+                    kw[f.name] = None if v.lower() == "none" else (float(v) if "float" in str(f.type) else int(v))
+                except ValueError:
+                    raise ValueError(f"--{f.name.replace('_', '-')} expects a number or 'none', got {v!r}") from None
         cfg = RunConfig(**kw)
         cfg.validate()
         if args.end_time is not None and args.end_time < 0:

@@ -46,17 +46,17 @@ class RunConfig:
     gauge_rate_hz: float = 1000.0    # sampling rate (fixed, on device)
     gauge_min_kernel_sum: float = 0.5  # Shepard sum below this -> no fluid -> total p = 0
     # --- neighbour list (Verlet list with skin) ---
-    skin_h: float = 0.3              # list radius = 2h + skin_h*h
+    skin_h: float | None = None      # list radius = 2h + skin_h*h; None -> NBR_CUDA[dim][0] on CUDA, 0.3 on the CPU
     rebuild: str = "auto"            # "auto": CPU adaptive (rebuild when max displacement > 0.4*skin), CUDA graph every
                                      # fallback_rebuild_every steps + skin guard; "conditional"; or an int K
-    fallback_rebuild_every: int = 10 # used if the driver cannot capture the conditional rebuild
+    fallback_rebuild_every: int | None = None  # CUDA graphs' fixed interval; None -> NBR_CUDA[dim][1] (10 on the CPU)
     max_neighbours: int | None = None  # None -> estimated from lattice density
     lanes: int | None = None         # threads per particle in the interaction pass: 1 = one thread per particle,
                                      # > 1 = one block of `lanes` threads per particle (tile reductions);
                                      # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_profile.py)
     grid_cell_factor: float = 1.0    # hash-grid cell = factor * list radius (0.5: 5^3 smaller cells per query, fewer candidates)
-    lane_sums: str = "tiles"         # lanes > 1: "tiles" = one block per particle, tile reductions; "scratch" = an
-                                     # ordinary launch of n x lanes threads, partial sums combined by a second kernel
+    lane_sums: str = "scratch"       # lanes > 1: "scratch" = an ordinary launch of n x lanes threads, partial sums
+                                     # combined in lane order by a second kernel; "tiles" = one block per particle
     nbr_layout: str = "auto"         # list layout: "columns" (entry k of particle i at [k, i]), "rows" ([i, k]),
                                      # "auto" -> columns for one thread per particle, rows for the tiled kernel
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
@@ -88,6 +88,11 @@ class RunConfig:
             raise ValueError("gauge_rate_hz must be >= 1000 Hz")
         if self.lanes is not None and (int(self.lanes) != self.lanes or not 1 <= self.lanes <= 256):
             raise ValueError(f"lanes must be an integer in [1, 256], got {self.lanes}")
+        if self.skin_h is not None and not (0 < self.skin_h <= 2.0):
+            raise ValueError(f"skin_h must be in (0, 2] (in units of h), got {self.skin_h}")
+        if self.fallback_rebuild_every is not None and (int(self.fallback_rebuild_every) != self.fallback_rebuild_every
+                                                        or self.fallback_rebuild_every < 1):
+            raise ValueError(f"fallback_rebuild_every must be an integer >= 1, got {self.fallback_rebuild_every}")
         if not 0.25 <= self.grid_cell_factor <= 1.0:
             raise ValueError(f"grid_cell_factor must be in [0.25, 1], got {self.grid_cell_factor}")
         if self.lane_sums not in ("tiles", "scratch"):
@@ -106,10 +111,17 @@ class RunConfig:
 # Solver kernel / material constants of the water phase (single phase now; an air phase slots
 # in as material 1 with its own rho0, c0, EOS eq. 13 parameters).
 MAT_WATER = 0
-# default lanes per particle on CUDA, by dimension, from benchmarks/sph_profile.py on one H100 (Warp 1.19.0,
-# benchmarks/results/sph_gpu_h100.json), p25 sway at coefh 1.2, steps/s of whole captured steps:
-#   2D dp 0.8 mm, 24,605 particles: lanes 1 7456, 16 6681, 32 8000  -> 32 (+7 %)
-#   3D dp 1.6 mm, 2.15 M particles: lanes 1 43.0, 32 33.4           -> 1
-LANES_CUDA = {2: 32, 3: 1}
+# CUDA defaults by dimension, from benchmarks/sph_profile.py on one H100 80GB HBM3 (Warp 1.19.0, 2026-12-15,
+# benchmarks/results/sph_gpu_h100.json), p25 sway at coefh 1.2, steps/s of whole captured steps, one call:
+#   2D dp 0.8 mm, 24,605 particles: tiles 32 lanes 9262, 1 lane 9886, scratch 4 lanes 11431, 8 9795, 16 6907
+#   3D dp 1.6 mm, 2.15 M particles: 1 lane columns 52.4, rows 59.0, scratch 4 lanes 65.1, 8 58.1
+# lanes per particle in the interaction pass (lane_sums "scratch"):
+LANES_CUDA = {2: 4, 3: 4}
+# (skin_h, fallback_rebuild_every): 3D with the thinner skin and twice the rebuilds, 70.4 steps/s against 65.1
+# (fewer list entries, (2.15/2.3)^3 = 0.82); the skin guard allows the same speed: a particle may move 0.4 skin_h h
+# in rebuild_every - 1 steps of dt = cfl h / c0, i.e. |v| < 0.4 skin_h c0 / (cfl (K - 1)) = 0.075 c0 (0.15, 5)
+# against 0.067 c0 (0.3, 10). 2D not measured at 0.15: the paper's-list defaults stay.
+NBR_CUDA = {2: (0.3, 10), 3: (0.15, 5)}
+NBR_CPU = (0.3, 10)
 KIND_FLUID = 0
 KIND_BOUND = 1

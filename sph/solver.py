@@ -23,7 +23,7 @@ from . import gauges as _gauges
 from . import integrator as _int
 from . import neighbours as _nb
 from . import physics as _phys
-from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, MAT_WATER, RunConfig
+from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, MAT_WATER, NBR_CPU, NBR_CUDA, RunConfig
 from .eos import hydrostatic_density_np, tait_b
 from .geometry import Case, InputError, check_resolution, generate_particles, inward_planes
 from .kernels import alpha_d, smoothing_length
@@ -77,7 +77,10 @@ class Solver:
         mass = np.full(n, rho0 * dp ** dim, dtype=np.float32)
 
         # neighbour list capacity: lattice neighbours within r_list, x 1.6 for compression/irregularity
-        r_list = 2.0 * h + cfg.skin_h * h
+        skin_d, every_d = NBR_CUDA[dim] if self.device.is_cuda else NBR_CPU
+        self.skin_h = float(cfg.skin_h if cfg.skin_h is not None else skin_d)
+        self.fallback_rebuild_every = int(cfg.fallback_rebuild_every or every_d)
+        r_list = 2.0 * h + self.skin_h * h
         if cfg.max_neighbours is None:
             rr = r_list / dp
             est = math.pi * rr * rr if dim == 2 else 4.0 / 3.0 * math.pi * rr ** 3
@@ -111,7 +114,7 @@ class Solver:
         prm.delta_near_bound = 1 if cfg.delta_near_boundary else 0
         prm.gravity = wp.vec3(0.0, 0.0, -g)
         prm.r_list = r_list
-        prm.disp_rebuild = 0.4 * cfg.skin_h * h
+        prm.disp_rebuild = 0.4 * self.skin_h * h
         prm.max_nbr = max_nbr
         lanes = cfg.lanes if cfg.lanes is not None else (LANES_CUDA[dim] if self.device.is_cuda else 1)
         self.lanes = int(lanes)
@@ -201,7 +204,7 @@ class Solver:
         if cfg.rebuild in ("auto", "conditional"):
             self.rebuild_every = None
             if cfg.rebuild == "auto" and self.device.is_cuda and cfg.steps_per_graph > 0:
-                self.rebuild_every = int(cfg.fallback_rebuild_every)
+                self.rebuild_every = self.fallback_rebuild_every
         else:
             self.rebuild_every = int(cfg.rebuild)
         self._graph = None
@@ -325,9 +328,9 @@ class Solver:
 
     def _fallback_capture(self, k, err):
         print(f"[sph] note: conditional list rebuild not usable in a CUDA graph here ({type(err).__name__}: "
-              f"{str(err)[:120]}); using a rebuild every {self.cfg.fallback_rebuild_every} steps with an on-device "
+              f"{str(err)[:120]}); using a rebuild every {self.fallback_rebuild_every} steps with an on-device "
               "skin guard", file=sys.stderr)
-        self.rebuild_every = int(self.cfg.fallback_rebuild_every)
+        self.rebuild_every = self.fallback_rebuild_every
         k = max(self.rebuild_every, (k // self.rebuild_every) * self.rebuild_every)
         self._rebuild()
         with wp.ScopedCapture(device=self.device) as cap:

@@ -21,6 +21,8 @@ def _run(args, tmp_path):
     ["p25-rest", "--end-time", "-1", "--device", "cpu"],     # negative end time
     ["p25-rest", "--device", "tpu"],                          # unknown device
     ["no-such-scene", "--device", "cpu"],                     # unknown scene
+    ["p25-rest", "--skin-h", "0", "--device", "cpu"],         # no Verlet skin
+    ["p25-rest", "--lanes", "x", "--device", "cpu"],          # not a number
 ])
 def test_bad_input_exit_2(args, tmp_path):
     r = _run(args + ["--out", "x.nc"], tmp_path)
@@ -52,3 +54,35 @@ def test_short_run_writes_probe_file(tmp_path):
     assert list(ds.probe.values) == ["P1", "P2", "P3"]
     assert ds.sizes["time"] == 21          # 1 kHz, t = 0 .. 0.02 s
     assert ds.attrs["solver"] == "sph-warp" and int(ds.attrs["dim"]) == 2
+
+
+@pytest.mark.parametrize("field,value,msg", [
+    ("skin_h", 0.0, "skin_h must be in"),
+    ("skin_h", 3.0, "skin_h must be in"),
+    ("fallback_rebuild_every", 0, "fallback_rebuild_every must be"),
+    ("fallback_rebuild_every", 2.5, "fallback_rebuild_every must be"),
+    ("lane_sums", "atomics", "lane_sums must be"),
+    ("grid_cell_factor", 0.1, "grid_cell_factor must be"),
+])
+def test_impossible_list_settings_are_refused(field, value, msg):
+    import sph
+
+    with pytest.raises(ValueError, match=msg):
+        sph.RunConfig(dim=2, dp=0.004, **{field: value}).validate()
+
+
+def test_cuda_list_defaults_resolve_per_dimension():
+    # RunConfig leaves skin and rebuild interval open (None); the solver resolves them per device and dimension
+    import sph
+    from sph.config import NBR_CPU, NBR_CUDA
+
+    cfg = sph.RunConfig(dim=3, dp=0.004)
+    assert cfg.skin_h is None and cfg.fallback_rebuild_every is None
+    assert NBR_CPU == NBR_CUDA[2]             # 2D keeps the paper-era list on both devices
+    skin3, every3 = NBR_CUDA[3]
+    # the skin guard's speed limit 0.4 skin c0 / (cfl (K - 1)) must not drop below the 2D default's
+    lim = lambda skin, k: 0.4 * skin / (cfg.cfl * (k - 1))   # noqa: E731
+    assert lim(skin3, every3) >= lim(*NBR_CPU)
+    s = sph.Solver(sph.box_case("box", 0.1, 0.06, 0.05, 0.04, length=0.04),
+                   sph.RunConfig(dim=3, dp=0.008, device="cpu", progress=False))
+    assert (s.skin_h, s.fallback_rebuild_every) == NBR_CPU

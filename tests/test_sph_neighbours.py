@@ -46,7 +46,7 @@ def test_list_rebuild_follows_displacement():
     s.run_steps(3)
     assert int(s.state.n_rebuilds.numpy()[0]) == n0      # at rest: no rebuild needed
     pos = s.state.pos.numpy()
-    pos[0, 0] += 0.6 * s.cfg.skin_h * s.h
+    pos[0, 0] += 0.6 * s.skin_h * s.h
     s.state.pos.assign(pos)
     s.refresh_packed()
     s.run_steps(2)
@@ -74,7 +74,7 @@ def test_skin_guard_stops_a_stale_list():
     s = _dam(1000)
     s.run_steps(2)
     pos = s.state.pos.numpy()
-    pos[0, 0] += 0.6 * s.cfg.skin_h * s.h
+    pos[0, 0] += 0.6 * s.skin_h * s.h
     s.state.pos.assign(pos)
     s.refresh_packed()
     with pytest.raises(sph.SimulationError, match="skin"):
