@@ -121,7 +121,7 @@ paper)     # the 2D paper run in what is left of the call (resumes from a carrie
 sweep)     # throughput vs particle count, 10 k to 5 M, with the fastest set-ups of a compare call (if one ran on this
            # machine), then a thinner Verlet skin in 3D
   timeout ${BENCH_TIMEOUT:-330} python3 benchmarks/sph_throughput.py --device cuda \
-      $([ -f /tmp/best_lanes_2d ] && echo --lanes2d $(cat /tmp/best_lanes_2d) --set2d lane_sums=$(cat /tmp/best_sums_2d)) \
+      $([ -f /tmp/best_lanes_2d ] && echo --lanes2d $(cat /tmp/best_lanes_2d) --set2d lane_sums=$(cat /tmp/best_sums_2d 2>/dev/null || echo scratch)) \
       $(cat /tmp/best_args_3d 2>/dev/null) \
       --sizes2d 1e4,1e5,1e6,5e6 --sizes3d 1e5,2e6,5e6 --out $OUT/sph_throughput.json 2>&1 | f | tee $OUT/bench.log
   # a thinner Verlet skin (fewer list entries: (2.15/2.3)^3 = 0.82) against more frequent rebuilds

@@ -57,11 +57,12 @@ def main(argv=None) -> int:
           if f.name not in ("progress",) and hasattr(args, f.name)}
     kw["progress"] = not args.quiet
     try:
-        for f in dataclasses.fields(RunConfig):          # optional numbers ("int | None", "float | None") come as text
-            if isinstance(kw.get(f.name), str) and "None" in str(f.type) and ("int" in str(f.type) or "float" in str(f.type)):
-                v = kw[f.name]
+        for f in dataclasses.fields(RunConfig):          # optional numbers (default None) come as text
+            num = {"int | None": int, "float | None": float}.get(str(f.type))
+            v = kw.get(f.name)
+            if num is not None and isinstance(v, str):
                 try:
-                    kw[f.name] = None if v.lower() == "none" else (float(v) if "float" in str(f.type) else int(v))
+                    kw[f.name] = None if v.lower() == "none" else num(v)
                 except ValueError:
                     raise ValueError(f"--{f.name.replace('_', '-')} expects a number or 'none', got {v!r}") from None
         cfg = RunConfig(**kw)

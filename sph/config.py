@@ -52,13 +52,13 @@ class RunConfig:
     fallback_rebuild_every: int | None = None  # CUDA graphs' fixed interval; None -> NBR_CUDA[dim][1] (10 on the CPU)
     max_neighbours: int | None = None  # None -> estimated from lattice density
     lanes: int | None = None         # threads per particle in the interaction pass: 1 = one thread per particle,
-                                     # > 1 = one block of `lanes` threads per particle (tile reductions);
+                                     # > 1 = `lanes` threads split each neighbour list (combined as lane_sums says);
                                      # None -> 1 on the CPU, LANES_CUDA[dim] on CUDA (benchmarks/sph_profile.py)
     grid_cell_factor: float = 1.0    # hash-grid cell = factor * list radius (0.5: 5^3 smaller cells per query, fewer candidates)
     lane_sums: str = "scratch"       # lanes > 1: "scratch" = an ordinary launch of n x lanes threads, partial sums
                                      # combined in lane order by a second kernel; "tiles" = one block per particle
     nbr_layout: str = "auto"         # list layout: "columns" (entry k of particle i at [k, i]), "rows" ([i, k]),
-                                     # "auto" -> columns for one thread per particle, rows for the tiled kernel
+                                     # "auto" -> columns for one thread per particle, rows for lanes > 1
     sort_every: int = 2000           # reorder particles by cell every N steps (locality), 0 = never
     # --- run control / blow-up detection ---
     steps_per_graph: int = 100       # CUDA graph: steps captured per graph launch

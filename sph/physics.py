@@ -47,7 +47,7 @@ vec11 = wp.types.vector(length=11, dtype=float)
 
 @wp.struct
 class PairSums:
-    """Per-particle partial sums over neighbours (one set per thread; lanes are summed in the tiled kernel)."""
+    """Per-particle partial sums over neighbours (one set per thread; lanes are combined by interact_tiled or combine_lanes)."""
 
     acc: wp.vec3        # pressure + viscous acceleration [m/s^2]
     drho: float         # continuity sum [kg/m^3/s]

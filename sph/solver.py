@@ -79,7 +79,7 @@ class Solver:
         # neighbour list capacity: lattice neighbours within r_list, x 1.6 for compression/irregularity
         skin_d, every_d = NBR_CUDA[dim] if self.device.is_cuda else NBR_CPU
         self.skin_h = float(cfg.skin_h if cfg.skin_h is not None else skin_d)
-        self.fallback_rebuild_every = int(cfg.fallback_rebuild_every or every_d)
+        self.fallback_rebuild_every = int(cfg.fallback_rebuild_every if cfg.fallback_rebuild_every is not None else every_d)
         r_list = 2.0 * h + self.skin_h * h
         if cfg.max_neighbours is None:
             rr = r_list / dp
