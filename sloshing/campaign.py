@@ -158,6 +158,16 @@ def describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None,
     return _describe(ds, t_start, t_end, period)
 
 
+def _wet_threshold_pa(ds: xr.Dataset) -> float:
+    """rho_w g WET_DEPTH_M of the run's scene (``sloshing.metrics.WET_DEPTH_M``) [Pa]."""
+    try:
+        s = scene.load(ds.attrs["scene"])
+        rho, g = s.water.density_kg_m3, s.gravity_m_s2
+    except (KeyError, scene.SceneError):   # a file of no known scene: the default fluids
+        rho, g = scene.WATER.density_kg_m3, 9.81
+    return rho * g * metrics.WET_DEPTH_M
+
+
 def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None) -> pd.DataFrame:
     p = ds["pressure"]
     out = pd.DataFrame({"probe": ds["probe"].values})
@@ -172,6 +182,11 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
     out["hydrostatic_pa"] = p_hs
     with np.errstate(divide="ignore", invalid="ignore"):
         out["max_abs_over_hydrostatic"] = np.where(p_hs > 0, out["max_abs_pa"] / p_hs, np.nan)
+    # the share of the window each gauge is under water (issue #14 item 3), by total pressure for every solver,
+    # and by the volume fraction where a VOF solver records it (openfoam_cases: gauge_alpha)
+    out["wet_fraction"] = metrics.wet_fraction(probes.total_pressure(ds), t_start, t_end, _wet_threshold_pa(ds)).values
+    out["alpha_wet_fraction"] = (metrics.wet_fraction(ds["gauge_alpha"], t_start, t_end, 0.5).values
+                                 if "gauge_alpha" in ds.data_vars else np.nan)
     try:
         out["dominant_frequency_hz"] = metrics.dominant_frequency(p, t_start, t_end).values
     except ValueError:  # too few samples for a spectrum in a short window: no frequency, not an error

@@ -26,7 +26,9 @@ candidate with the reference (the maximum of their normalised cross-correlation)
 and :func:`lag_corrected_rmse`, the RMSE once that shift is removed, which splits
 an RMSE into a timing part and a shape/amplitude part. :func:`elevation_summary`
 applies them and the RMSE to the wave-probe elevation ``elevation_m`` of two
-probe files (``sloshing.probes``, contract version 3).
+probe files (``sloshing.probes``, contract version 3). :func:`wet_fraction` is the
+share of a window during which a gauge is under water, judged by its total
+pressure (any solver) or, where a VOF solver records it, its volume fraction.
 
 Conventions (all functions)
 ---------------------------
@@ -86,6 +88,8 @@ __all__ = [
     "lag_corrected_rmse",
     "elevation_summary",
     "lag_table",
+    "wet_fraction",
+    "WET_DEPTH_M",
 ]
 
 PAPER = "Trimulyono et al. 2019, J. Mar. Sci. Eng. 7(8):247, doi:10.3390/jmse7080247"
@@ -264,6 +268,24 @@ def _mean_np(x, t, t_start=None, t_end=None, how="samples"):
     if how == "time":
         return np.trapezoid(xw, tw, axis=-1) / (tw[-1] - tw[0])
     raise ValueError(f"how must be 'samples' or 'time', got {how!r}")
+
+
+def _wet_fraction_np(x, t, threshold, t_start=None, t_end=None):
+    """Time share of ``[t_start, t_end]`` with ``x >= threshold``: each sample holds until the next one.
+
+    Sample-and-hold weights make the share independent of the sampling (uniform for SPH,
+    one sample per solver step for interFoam). NaN inside the window -> NaN.
+    """
+    x = np.asarray(x, dtype=float)
+    t = _check_time(t)
+    if x.shape[-1] != t.size:
+        raise ValueError(f"last axis of x has {x.shape[-1]} samples, time has {t.size}")
+    s = _closed_window(t, t_start, t_end, 2, "wet-fraction window")
+    xw, tw = x[..., s], t[s]
+    w = np.diff(tw)
+    wet = (xw[..., :-1] >= threshold).astype(float)
+    out = (wet * w).sum(axis=-1) / w.sum()
+    return np.where(np.isnan(xw).any(axis=-1), np.nan, out)
 
 
 def _cycle_peaks_np(x, t, period, t_start=None, n_cycles=9):
@@ -549,6 +571,30 @@ def mean_pressure(p: xr.DataArray, t_start, t_end, *, how="samples", dim="time")
         kwargs=dict(t=t, t_start=t_start, t_end=t_end, how=how),
     )
     return _finish(res, p, "mean pressure")
+
+
+WET_DEPTH_M = 1.0e-3
+"""A gauge is wet while its total pressure is at least that of this water column, rho_w g 1 mm (9.8 Pa): the
+dry gauge of either solver reads a total near 0 (the air column's few Pa removed), and the calm P1 of the 25 %
+fill (7.5 mm under the surface) reads 73 Pa, so 1 mm separates a covered gauge from a dry one with margin on
+both sides [m]"""
+
+
+def wet_fraction(p_total: xr.DataArray, t_start, t_end, threshold, *, dim="time") -> xr.DataArray:
+    """Share of ``[t_start, t_end]`` (s) during which ``p_total >= threshold`` (sample-and-hold, ``_wet_fraction_np``).
+
+    With the total pressure (Pa; ``sloshing.probes.total_pressure``) and ``threshold`` =
+    rho_w g :data:`WET_DEPTH_M`, the share of the window a gauge is under water, the "dry
+    fraction" of issue #14 (one minus this) measured the same way for every solver; with a VOF
+    solver's gauge volume fraction and ``threshold`` 0.5, the same share by the fraction.
+    Returns a DataArray without ``time``, dimensionless (0..1).
+    """
+    t = _time_of(p_total, dim)
+    res = xr.apply_ufunc(
+        _wet_fraction_np, p_total, input_core_dims=[[dim]],
+        kwargs=dict(t=t, threshold=float(threshold), t_start=t_start, t_end=t_end),
+    )
+    return _finish(res, p_total, "wet fraction of the window", units="1")
 
 
 def cycle_peaks(p: xr.DataArray, period, t_start, n_cycles=9, *, dim="time") -> xr.DataArray:

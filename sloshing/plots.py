@@ -288,3 +288,40 @@ def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 3.5e8, 
     ax.set_title("SPH throughput by device (published: other codes' own figures)", fontsize=10)
     ax.grid(alpha=0.3, which="both")
     return _save(fig, path)
+
+
+def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
+    """One factor at a time (:func:`sloshing.factors.table`): per run, a bar of its mean-peak error
+    (% of the reference), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
+    line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
+    Labels: what each run changes from the base, and its cost relative to the base's wall time."""
+    t = table.reset_index(drop=True)
+    labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["cost_ratio"])]
+    y = np.arange(len(t))[::-1]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 0.42 * len(t) + 1.6), sharey=True)
+    panels = [("mean_peak_rel_error", 100.0, "mean-peak error (% of reference)"),
+              ("lag_s", 1e3, "lag (ms, + = late)"),
+              ("wet_fraction", 100.0, "wet fraction (% of window)")]
+    for ax, (col, scale, title) in zip(axes, panels):
+        v = t[col].to_numpy(float) * scale
+        colours = ["0.45" if i == 0 else ("C2" if abs(v[i]) < abs(v[0]) else "C3") for i in range(len(t))]
+        if col == "wet_fraction":
+            ref = t["reference_wet_fraction"].iloc[0] * scale
+            colours = ["0.45" if i == 0 else ("C2" if abs(v[i] - ref) < abs(v[0] - ref) else "C3") for i in range(len(t))]
+            ax.axvline(ref, color="k", lw=1.2, label="reference (pressure)")
+            ra = t["reference_alpha_wet_fraction"].iloc[0] * scale
+            if np.isfinite(ra):
+                ax.axvline(ra, color="k", lw=1.0, ls=":", label="reference (VOF alpha ≥ 0.5)")
+            ax.legend(fontsize=7, loc="lower right")
+        ax.barh(y, np.nan_to_num(v), color=colours, height=0.6)
+        ax.axvline(v[0], color="0.45", ls="--", lw=0.8)
+        ax.axvline(0, color="k", lw=0.6)
+        ax.set_title(title, fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].set_yticks(y, labels, fontsize=7)
+    g = t["probe"].iloc[0]
+    fig.suptitle(f"{t['comparison'].iloc[0]}: one change at a time from the base at {g} (green: closer to the "
+                 "reference than the base, red: further; ×: wall time / base's)", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -285,6 +285,12 @@ def surface_z_m(z_m: np.ndarray, fraction: np.ndarray, level: float = 0.5) -> np
     return np.where(ok, out, np.nan)
 
 
+def total_pressure(ds: xr.Dataset) -> xr.DataArray:
+    """The gauges' total pressure [Pa]: the stored hydrodynamic ``pressure`` plus the ``calm_pressure`` that
+    :func:`make_dataset` subtracted (so a dry gauge reads about 0 in every solver)."""
+    return (ds["pressure"] + ds["calm_pressure"]).assign_attrs(units="Pa", long_name="total gauge pressure")
+
+
 def has_elevation(ds: xr.Dataset) -> bool:
     """True when the dataset carries the optional ``elevation_m`` (contract version 3)."""
     return "elevation_m" in ds.data_vars

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from sloshing import metrics as _metrics
 from sloshing import outputs, probes
 from sloshing.campaign import HYDROSTATIC_TOLERANCE, run_row
 
@@ -99,6 +100,28 @@ def stability_section(t: pd.DataFrame) -> str:
             "for a stopped run, t reached is its last probe sample and the message is the solver's own "
             "(when and where).</p>" + verdict
             + f'<div style="overflow-x:auto"><table><tr>{head}</tr>{body}</table></div>')
+
+
+FACTOR_COLUMNS = ("run", "change", "mean_peak_pa", "mean_peak_rel_error", "d_mean_peak_rel_error", "gap_closed",
+                  "lag_s", "d_lag_s", "wet_fraction", "d_wet_fraction", "reference_wet_fraction",
+                  "reference_alpha_wet_fraction", "rmse_pa", "lag_corrected_rmse_pa", "wall_time_s", "cost_ratio")
+
+
+def factors_section(t: pd.DataFrame, figure: str) -> str:
+    """The one-factor-at-a-time table and figure of a comparison (sloshing.factors)."""
+    g = html.escape(str(t["probe"].iloc[0]))
+    base = t.iloc[0]
+    return "".join([
+        f"<h3>One change at a time from <code>{html.escape(str(base['run']))}</code> at {g}</h3>",
+        f'<p class="note">Each run changes one setting of the base (column <code>change</code>, read off the run specs). '
+        f"The base's mean peak is {100 * base['mean_peak_rel_error']:+.1f} % off the reference's "
+        f"({base['reference_mean_peak_pa']:.1f} Pa) and {1e3 * base['lag_s']:+.1f} ms late; <code>d_</code> columns are "
+        "each run's change from the base (mean-peak error as a fraction of the reference), <code>gap_closed</code> the "
+        "share of the base's mean-peak gap the change removes (negative: widens it). Wet fraction: the share of the window "
+        f"the gauge is under water by its total pressure (≥ ρ<sub>w</sub>g × {1e3 * _metrics.WET_DEPTH_M:g} mm), the "
+        "reference's also by its VOF fraction (α ≥ 0.5). Effects are measured at the base's operating point and add "
+        "up only where the factors do not interact (sloshing/factors.py).</p>",
+        _img(figure), _table(t[[c for c in FACTOR_COLUMNS if c in t.columns]])])
 
 
 def checks(metrics: pd.DataFrame) -> pd.DataFrame:
@@ -207,17 +230,20 @@ def band_statements(m: pd.DataFrame) -> str:
 def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures: list[str], sections: list[str],
           speed_csv: str | None, speed_png: str | None, convergence: list[dict], probe_paths: list[str], out: str | Path,
           throughput_csv: str | None = None, throughput_png: str | None = None,
-          stability_csv: str | None = None) -> Path:
+          stability_csv: str | None = None, factors: list[dict] | None = None) -> Path:
     """The campaign's page. ``convergence``: one dict per mesh series, ``name``, ``table`` (per-mesh
     CSV), ``gci`` (GCI CSV), ``figure`` (PNG); each comparison whose reference a series serves
     (:func:`sloshing.campaign.band_series`) shows that series' figure: the reference ± GCI_fine with
     its candidates. ``stability_csv``: the campaign's stability table (:mod:`sloshing.status`); its
     runs' probe files may then be partial (``complete = 0``: a recorded divergence), and the runs
-    table says so. ``speed_csv`` None: no speed-vs-error section (a campaign without comparisons)."""
+    table says so. ``speed_csv`` None: no speed-vs-error section (a campaign without comparisons).
+    ``factors``: per comparison with a base run, ``comparison``, ``table`` (CSV of
+    :func:`sloshing.factors.table`) and ``figure``, shown in that comparison's section."""
     from sloshing.campaign import band_series
 
     outputs.check_target(out)  # before reading anything
     by_series = {c["name"]: c for c in convergence}
+    by_factors = {f["comparison"]: f for f in factors or []}
     shown = set()
     metrics = pd.concat([pd.read_csv(p) for p in metrics_paths], ignore_index=True) if metrics_paths else pd.DataFrame()
     parts = [f"<h1>Sloshing validation report — campaign <code>{html.escape(campaign_name)}</code></h1>",
@@ -253,6 +279,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                   f"<p>Reference <code>{html.escape(comp['reference'])}</code>; window {comp['window_s'][0]}–{comp['window_s'][1]} s.</p>",
                   '<div style="display:flex;gap:1em;align-items:flex-start">', _img(sec), "</div>",
                   _table(comparison_table(m)), band_statements(m), _img(fig)]
+        if comp["name"] in by_factors:
+            parts += [factors_section(pd.read_csv(by_factors[comp["name"]]["table"]), by_factors[comp["name"]]["figure"])]
         sname, _ = band_series(campaign, comp)
         if sname in by_series:
             shown.add(sname)

@@ -97,6 +97,32 @@ campaigns:
          p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm,
          p25-sway-sph2d-0.8mm-air]
 
+  gap:
+    description: "What moves the SPH error at P1, one factor at a time (issue #14 item 3), on 2 CPU cores in about an hour: p25 sway 1.08 Hz from a 0.5 s settle to 18 s, the 7.5 s at full amplitude after the 10 s ramp; SPH 2D at dp 5 mm (coefsound 20, the quick campaign's) with one setting changed per run, against interFoam at 6/4/3 mm (its own GCI band)."
+    runs:
+      of-6mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
+      of-4mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
+      of-3mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
+      sph-base:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
+      sph-dp4mm:     {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
+      sph-dp3.2mm:   {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0032, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
+      sph-cs40:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 40}}
+      sph-cs60:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 60}}
+      sph-alpha0.01: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01}}
+      sph-mdbc:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, boundary: mdbc}}
+      sph-fourtakas: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, density_diffusion: fourtakas}}
+      sph-offset1.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 1.0}}
+      sph-offset2.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 2.0}}
+      # the air phase alone: the cheap Riemann model with the base's coefh 1.2 and coefsound 20 (not Table 6's
+      # 0.95 / 65), so that only the air differs from sph-base
+      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null}}
+    comparisons:
+      - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
+         candidates: [of-6mm, of-4mm, sph-base, sph-dp4mm, sph-dp3.2mm, sph-cs40, sph-cs60, sph-alpha0.01,
+                      sph-mdbc, sph-fourtakas, sph-offset1.0h, sph-offset2.0h, sph-air]}
+    mesh_convergence:
+      p25-sway: [of-6mm, of-4mm, of-3mm]
+
   hard:
     description: "The violent paper cases (issue #13 item 4): 25 % roll 8.66 deg 1.04 Hz and 50 % roll 8.66 deg 1.30 Hz, 35 s, interFoam and 2D SPH (DBC and mDBC walls) at the coarsest resolution worth running; a stability table, and stability_check fails if any run stops early."
     # a diverged run is recorded (status.json, probes so far marked complete = 0), not lost; no comparisons,

@@ -40,6 +40,26 @@ rule plot_comparison:
         "../scripts/plot_comparison.py"
 
 
+# One factor at a time (issue #14 item 3): a comparison with `base: <run>` gets a table of what each of
+# its other candidates' one change does to the error at P1 (sloshing.factors) and its figure.
+rule factors:
+    input:
+        metrics="results/{campaign}/metrics/{comparison}.csv",
+    output:
+        table="results/{campaign}/factors/{comparison}.csv",
+        figure="results/{campaign}/figures/{comparison}-factors.png",
+    params:
+        comparison=comparison_spec,
+        runs=lambda wc: CAMPAIGNS[wc.campaign]["runs"],
+    log:
+        "results/{campaign}/logs/factors/{comparison}.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/factors.py"
+
+
 rule speed_vs_error:
     input:
         metrics=lambda wc: [f"results/{wc.campaign}/metrics/{n}.csv" for n in comparison_names(wc.campaign)],

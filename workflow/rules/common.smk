@@ -32,6 +32,7 @@ wildcard_constraints:
 
 
 from sloshing.campaign import check_mesh_series, check_sph_batches, mesh_series, mesh_series_files, sph_batch_of
+from sloshing.factors import check_base
 
 
 def _check_campaigns():
@@ -40,6 +41,7 @@ def _check_campaigns():
             for r in [comp["reference"], *comp["candidates"]]:
                 if r not in camp["runs"]:
                     raise ValueError(f"config: campaign {cname}: comparison {comp['name']} names unknown run {r!r}")
+            check_base(cname, comp, camp["runs"])
         check_mesh_series(cname, camp)
         check_sph_batches(cname, camp)
 
@@ -102,6 +104,11 @@ def comparison_names(campaign):
     return [c["name"] for c in CAMPAIGNS[campaign]["comparisons"]]
 
 
+def factor_comparisons(campaign):
+    """The comparisons with a base run (one factor at a time, sloshing.factors)."""
+    return [c["name"] for c in CAMPAIGNS[campaign]["comparisons"] if c.get("base")]
+
+
 def mesh_convergence_targets(campaign):
     """Every mesh series' per-mesh table and figure (the GCI tables come with the tables)."""
     files = [mesh_series_files(campaign, s) for s in mesh_series(CAMPAIGNS[campaign])]
@@ -125,6 +132,8 @@ def report_inputs(wildcards):
         "throughput_png": f"results/{c}/figures/throughput.png",
         "probes": all_probes(wildcards),
         "stability": stability_targets(c)[:1],
+        "factors": [f"results/{c}/factors/{n}.csv" for n in factor_comparisons(c)],
+        "factors_png": [f"results/{c}/figures/{n}-factors.png" for n in factor_comparisons(c)],
     }
     if not names:  # no comparison: no speed-vs-error table (e.g. the hard campaign: a stability table)
         del d["speed"], d["speed_png"]

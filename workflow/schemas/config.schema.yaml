@@ -27,6 +27,7 @@ definitions:
       candidates: {type: array, items: {type: string}}
       window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
       frequency_check: {type: boolean, default: false}
+      base: {type: string, description: "one candidate that the others of its solver each change in one setting: the report's one-factor-at-a-time table (sloshing.factors)"}
   campaign:
     type: object
     additionalProperties: false

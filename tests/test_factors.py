@@ -1,0 +1,157 @@
+"""One factor at a time (issue #14 item 3): the wet fraction, the change labels, the factor table and its
+place in the workflow and report. Synthetic probe files with closed-form answers."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from sloshing import campaign, factors, metrics, plots, probes, scene
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENE = "p25-sway-1.08hz-6.52mm"
+F = 1.08
+
+
+def test_wet_fraction_sample_and_hold_is_independent_of_sampling():
+    # wet on [0, 1) and [2, 3), dry on [1, 2) and [3, 4): half of [0, 4] whatever the sampling
+    fine = np.linspace(0.0, 4.0, 4001)
+    coarse = np.unique(np.concatenate([np.linspace(0.0, 1.0, 3), np.linspace(1.0, 4.0, 301)]))
+    for t in (fine, coarse):
+        x = np.where((t % 2.0) < 1.0, 50.0, 0.0)
+        got = metrics._wet_fraction_np(x, t, 9.81, 0.0, 4.0)
+        assert got == pytest.approx(0.5, abs=2e-3)   # one sample interval of the finer grid at each edge
+    t = np.linspace(0.0, 1.0, 11)
+    assert metrics._wet_fraction_np(np.full(11, 9.81), t, 9.81) == 1.0   # at the threshold counts as wet
+    assert metrics._wet_fraction_np(np.zeros(11), t, 9.81) == 0.0
+    x = np.ones(11) * 20.0
+    x[5] = np.nan
+    assert np.isnan(metrics._wet_fraction_np(x, t, 9.81))                # NaN propagates (module policy)
+    assert metrics._wet_fraction_np(x, t, 9.81, 0.6, 1.0) == 1.0         # outside the window: ignored
+
+
+def _dataset(amp, *, lag=0.0, offset=0.0, solver="sph-warp", res=0.005, wall=10.0, t_end=12.0):
+    """Hydrodynamic p(t) = amp sin(2 pi f (t - lag)) + offset at P1 (half and a tenth of it at P2, P3)."""
+    s = scene.load(SCENE)
+    t = np.arange(0.0, t_end + 5e-4, 1e-3)
+    base = amp * np.sin(2 * np.pi * F * (t - lag)) + offset
+    hydro = np.stack([base, 0.5 * base, 0.1 * base], axis=1)
+    kw = dict(solver=solver, solver_version="0", dim=2, phases=1, resolution_m=res,
+              n_elements=int(round(0.036 / res ** 2)), n_steps=100, wall_time_s=wall, device="cpu")
+    return probes.make_dataset(t, hydro, s, **kw)
+
+
+def test_wet_fraction_in_the_comparison_table_from_total_pressure():
+    """P1 of the 25 % fill sits under 73 Pa of calm water: a hydrodynamic swing of 73 Pa amplitude has a total
+    of 73 (1 + sin) Pa, wet (>= rho g 1 mm) except near the trough."""
+    calm = float(_dataset(1.0)["calm_pressure"].sel(probe="P1"))
+    assert calm > 70.0
+    ds = _dataset(calm)          # hydrodynamic calm sin: total calm (1 + sin)
+    d = campaign.describe(ds, 2.0, 2.0 + 9 / F, 1 / F).set_index("probe")   # whole cycles
+    thr = scene.load(SCENE).water.density_kg_m3 * 9.81 * metrics.WET_DEPTH_M
+    # total = calm (1 + sin(phi)) >= thr  <=>  sin(phi) >= thr / calm - 1: share 1/2 + asin(1 - thr/calm)/pi
+    want = 0.5 + np.arcsin(1.0 - thr / calm) / np.pi
+    assert d.loc["P1", "wet_fraction"] == pytest.approx(want, abs=2e-3)
+    assert np.isnan(d.loc["P1", "alpha_wet_fraction"])                 # no gauge_alpha in an SPH file
+
+
+def _runs():
+    return {
+        "ref": {"solver": "openfoam", "scene": SCENE, "dim": 2, "resolution_m": 0.003},
+        "base": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.005, "options": {"coefsound": 20}},
+        "fine": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.004, "options": {"coefsound": 20}},
+        "cs40": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.005, "options": {"coefsound": 40}},
+        "air": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.005,
+                "options": {"coefsound": 20, "phases": 2, "two_phase": "riemann", "coefh_two_phase": None,
+                            "coefsound_two_phase": None}},
+        "mdbc": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.005,
+                 "options": {"coefsound": 20, "boundary": "mdbc"}},
+        "default-cs": {"solver": "sph", "scene": SCENE, "dim": 2, "resolution_m": 0.005},
+        "of-6mm": {"solver": "openfoam", "scene": SCENE, "dim": 2, "resolution_m": 0.006},
+    }
+
+
+def test_change_labels_read_off_the_run_specs():
+    r = _runs()
+    assert factors.change_label(r["base"], r["fine"]) == "dp 4 mm"
+    assert factors.change_label(r["base"], r["cs40"]) == "coefsound 20 -> 40"
+    assert factors.change_label(r["base"], r["air"]) == "air (two_phase riemann)"
+    assert factors.change_label(r["base"], r["mdbc"]) == "boundary mdbc"
+    assert factors.change_label(r["base"], r["default-cs"]) == "coefsound default (not 20)"
+    assert factors.change_label(r["base"], r["base"]) == "(base)"
+    assert factors.change_label(r["base"], {**r["fine"], "end_time_s": 8.0}) == "end_time_s None -> 8, dp 4 mm"
+
+
+def test_factor_table_known_answers(tmp_path):
+    """Reference 100 Pa; base 60 Pa, 20 ms late, fine 80 Pa on time, cs40 50 Pa 30 ms late; one interFoam
+    candidate (another engine: not in the table)."""
+    spec = {"ref": (100.0, 0.0, 100.0), "base": (60.0, 0.02, 10.0), "fine": (80.0, 0.0, 25.0),
+            "cs40": (50.0, 0.03, 20.0), "of-6mm": (90.0, 0.0, 30.0)}
+    paths = []   # in the comparison's order: reference, then candidates
+    for n in ["ref", "of-6mm", "base", "fine", "cs40"]:
+        a, lag, wall = spec[n]
+        ds = _dataset(a, lag=lag, wall=wall, solver="openfoam" if n.startswith(("ref", "of")) else "sph-warp",
+                      res=_runs()[n]["resolution_m"])
+        paths.append(str(probes.write(ds, tmp_path / f"{n}.nc")))
+    comp = {"name": "sway", "reference": "ref", "candidates": ["of-6mm", "base", "fine", "cs40"], "window_s": [2.0, 11.0],
+            "base": "base"}
+    m = campaign.compare(comp, _runs(), paths)
+    t = factors.table(m, comp, _runs())
+    assert list(t["run"]) == ["base", "fine", "cs40"]
+    assert list(t["change"]) == ["(base)", "dp 4 mm", "coefsound 20 -> 40"]
+    t = t.set_index("run")
+    # mean peaks of pure sines = amplitudes (9 cycles, 1 kHz sampling: within 0.1 %)
+    assert t.loc["base", "mean_peak_rel_error"] == pytest.approx(-0.4, abs=2e-3)
+    assert t.loc["fine", "d_mean_peak_rel_error"] == pytest.approx(0.2, abs=2e-3)
+    assert t.loc["fine", "gap_closed"] == pytest.approx(0.5, abs=5e-3)
+    assert t.loc["cs40", "gap_closed"] == pytest.approx(-0.25, abs=5e-3)
+    assert t.loc["base", "lag_s"] == pytest.approx(0.02, abs=1e-3)     # lag: 1 ms sampling, parabolic refinement
+    assert t.loc["fine", "d_lag_s"] == pytest.approx(-0.02, abs=1e-3)
+    assert t.loc["cs40", "d_lag_s"] == pytest.approx(0.01, abs=1e-3)
+    assert t.loc["fine", "cost_ratio"] == pytest.approx(2.5)
+    assert t.loc["base", "reference_mean_peak_pa"] == pytest.approx(100.0, rel=2e-3)
+    plots.factor_effects(t.reset_index(), tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 1000
+    with pytest.raises(ValueError, match="has no base run"):
+        factors.table(m, {k: v for k, v in comp.items() if k != "base"}, _runs())
+
+
+def test_a_base_that_is_not_a_candidate_is_refused_at_parse_time(tmp_path):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text("campaign: x\ncampaigns:\n  x:\n    description: d\n    runs:\n"
+                   f"      r: {{solver: openfoam, scene: {SCENE}, dim: 2, resolution_m: 0.006, end_time_s: 6.0}}\n"
+                   f"      a: {{solver: sph, scene: {SCENE}, dim: 2, resolution_m: 0.005, end_time_s: 6.0}}\n"
+                   "    comparisons:\n      - {name: c, reference: r, candidates: [a], window_s: [1.0, 6.0], base: zz}\n")
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-n", "--configfile", str(cfg),
+                        "-d", str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert r.returncode != 0
+    assert "comparison c: base 'zz' is not one of its candidates" in r.stdout + r.stderr
+
+
+def test_factor_table_and_figure_through_the_workflow_into_the_report(tmp_path):
+    """Synthetic probe files (no solver rule may run): the factors rule makes the table and figure and the
+    report shows them in the comparison's section."""
+    spec = {"ref": ("openfoam", 0.003, 100.0), "base": ("sph", 0.005, 60.0), "fine": ("sph", 0.004, 80.0)}
+    lines = []
+    for name, (solver, h, amp) in spec.items():
+        out = tmp_path / "results" / "x" / solver / name / "probes.nc"
+        out.parent.mkdir(parents=True)
+        probes.write(_dataset(amp, res=h, t_end=6.0, solver="openfoam" if solver == "openfoam" else "sph-warp"), out)
+        lines.append(f"      {name}: {{solver: {solver}, scene: {SCENE}, dim: 2, resolution_m: {h}, end_time_s: 6.0}}\n")
+    cfg = tmp_path / "f.yaml"
+    cfg.write_text("campaign: x\ncampaigns:\n  x:\n    description: factors\n    runs:\n" + "".join(lines)
+                   + "    comparisons:\n      - {name: c, reference: ref, candidates: [base, fine], window_s: [1.0, 6.0], "
+                   "base: base}\n")
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c1", "--configfile", str(cfg),
+                        "-d", str(tmp_path), "--allowed-rules", "prepare_run", "compare", "plot_comparison", "factors",
+                        "speed_vs_error", "throughput", "report"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    t = pd.read_csv(tmp_path / "results" / "x" / "factors" / "c.csv")
+    assert list(t["change"]) == ["(base)", "dp 4 mm"]
+    assert t["gap_closed"].iloc[1] == pytest.approx(0.5, abs=5e-3)
+    assert (tmp_path / "results" / "x" / "figures" / "c-factors.png").is_file()
+    html = (tmp_path / "reports" / "x.html").read_text()
+    assert "One change at a time from <code>base</code> at P1" in html
