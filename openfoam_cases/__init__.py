@@ -6,7 +6,7 @@
     python -m openfoam_cases run p25-sway-1.08hz-6.52mm --dim 2 --cell-m 0.004 --end-time 3 \
         --threads 2 --out probes.nc [--case-dir DIR] [--solver interFoam|interIsoFoam]
 
-Modules: ``mesh`` (blockMeshDict of the chamfered section), ``case`` (the case directory,
+Modules: ``mesh`` (the chamfered section's mesh: blockMeshDict layouts, the default hybrid polyMesh), ``case`` (the case directory,
 written with foamlib), ``motion`` (tabulated6DoFMotion table from ``sloshing.motion``),
 ``probes`` (patchProbes output -> contract), ``run`` (blockMesh/checkMesh/decomposePar/
 mpirun), ``__main__`` (CLI). Choices and their sources are in each module's docstring.
@@ -113,7 +113,14 @@ is NOT yet:
    motion (P1 peaks 534-575 Pa against 368-386 Pa for rows, cgrid and cgrid-fill), so it is an
    experiment, not a default. In a ramped 3.5 s sway at 4 mm cgrid-fill follows the rows layout
    (p50: P1 RMS difference 18 Pa, 1.15x the steps). Not yet shown: that it survives the 35 s
-   rolls (runs of 20+ min here).
+   rolls (runs of 20+ min here). 5. The default is now ``mesh_layout = "hybrid"`` (issue #13
+   item 1; mesh.py, TIMINGS.md Run H): the rows layout's horizontal lines (so the calm surface is a
+   row line with whole rectangles on both sides: exact at rest), vertical lines through both floor
+   knuckles, and over each bottom chamfer columns whose first cell runs from the chamfer up to a row
+   line (the cut-off row lines end in hanging nodes). No sheared knuckle cell (bottom faces at most
+   36.5-39.5 deg non-orthogonal; rows 63) and no thin wall rows (the C-grids' cost). blockMesh
+   cannot make hanging nodes, so ``write_case`` writes its ``constant/polyMesh`` itself
+   (``mesh.write_poly_mesh``) and ``run.prepare`` skips blockMesh for it.
 
 3D (``dim = 3``): the section extruded over the tank length (0.38 m) with front/back walls,
 gauges as patchProbes on the side wall at their y; same generator, same workflow rule

@@ -33,7 +33,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--case-dir", default=None, help="case directory (default: temporary for run)")
         p.add_argument("--max-co", type=float, default=None, help="maxCo (default 0.5)")
         p.add_argument("--length-scale", type=float, default=None, help="case length unit per metre (default 1000 = mm)")
-        p.add_argument("--mesh-layout", default=None, choices=("rows", "cgrid", "cgrid-fill"), help="block layout (default rows)")
+        p.add_argument("--mesh-layout", default=None, choices=("rows", "cgrid", "cgrid-fill", "hybrid"), help="mesh layout (default: CaseSettings.mesh_layout)")
         p.add_argument("--settle-s", type=float, default=None, help="override the scene's settle time (s) before the motion")
         p.add_argument("--ramp-s", type=float, default=None, help="override the scene's amplitude ramp (s)")
         p.add_argument("--quiet", action="store_true", help="no progress on stderr")

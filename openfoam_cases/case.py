@@ -19,6 +19,8 @@ directory is refused at once (:class:`CaseBusyError`) instead of deleting the fi
 
 Sources for the settings:
 
+* mesh: ``mesh.py`` (default layout ``hybrid``, written as ``constant/polyMesh`` by :func:`write_case`;
+  the blockMesh layouts ``rows``, ``cgrid``, ``cgrid-fill`` as ``system/blockMeshDict``);
 * layout, BCs, ``dynamicMotionSolverFvMesh`` + ``solidBody``: v1912 tutorials
   ``multiphase/interFoam/laminar/sloshingTank2D`` and ``sloshingTank3D6DoF``
   (``tabulated6DoFMotion``, ``timeDataFileName "<constant>/6DoF.dat"``);
@@ -112,11 +114,13 @@ class CaseSettings:
     # damBreak tutorial's "Gauss linearUpwind grad(U)" pumps spurious air velocity in violent
     # sloshing until deltaT collapses (package docstring, "Robustness")
     div_rho_phi_u: str = "Gauss vanLeerV"
-    # block layout of the section (openfoam_cases.mesh): "rows" (default; quiet at rest) or "cgrid"
-    # (no sheared cells at the bottom-chamfer knuckle: the 8.66 deg roll runs 35 s at 4 mm, but the
-    # calm surface cuts tilted cells, |P1| ~ 11 % of rho g depth at rest; TIMINGS.md, Run D) or
-    # "cgrid-fill" (the C-grid up to the fill depth: the calm surface on one grid line; mesh.py)
-    mesh_layout: str = "rows"
+    # mesh layout of the section (openfoam_cases.mesh): "hybrid" (default: rows over the floor and
+    # walls, columns with hanging nodes over the bottom chamfers, written as a polyMesh; exact at rest
+    # like "rows" and no sheared knuckle cells; issue #13 item 1, TIMINGS.md Run H), "rows" (fanned
+    # rows; exact at rest, but the 8.66 deg rolls diverge at 10-12 s at 4 mm: Run C), "cgrid" (no
+    # sheared cells at the bottom-chamfer knuckle, but the calm surface cuts tilted cells, |P1| ~ 11 %
+    # of rho g depth at rest; Run D) or "cgrid-fill" (the C-grid up to the fill depth; mesh.py)
+    mesh_layout: str = "hybrid"
     # non-orthogonal correction limiter of the laplacian and snGrad schemes (1 = "corrected",
     # 0 = "uncorrected", else "limited corrected psi"). 0.33 delays but does not cure the roll
     # divergence and changes the roll response a lot, so the default stays 1 (package docstring)
@@ -156,6 +160,8 @@ class CaseSettings:
             raise CaseError(f"non_orth_limiter must be in [0, 1], got {psi!r}")
         if self.sn_grad_rho not in ("default", "corrected", "uncorrected"):
             raise CaseError(f"sn_grad_rho must be default, corrected or uncorrected, got {self.sn_grad_rho!r}")
+        if self.mesh_layout not in omesh.LAYOUTS:
+            raise CaseError(f"mesh_layout must be one of {omesh.LAYOUTS}, got {self.mesh_layout!r}")
         if self.decomposition not in DECOMPOSITIONS:
             raise CaseError(f"decomposition must be one of {DECOMPOSITIONS}, got {self.decomposition!r}")
         return self
@@ -228,7 +234,11 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
     z_ref = float((zf[-1] + zf[-2]) / 2)  # centre of the top cell row, in the ullage
     xl_ref, xr_ref = omesh.x_extent_at(poly, z_ref)
     # a cell centre (never a face: a processor boundary may run along a face)
-    x_ref = float(xl_ref + (mp.nx // 2 + 0.5) * (xr_ref - xl_ref) / mp.nx)
+    if mp.x_frac:  # hybrid: piecewise-uniform nodes (mesh.py)
+        fr = mp.fractions()
+        x_ref = float(xl_ref + 0.5 * (fr[mp.nx // 2] + fr[mp.nx // 2 + 1]) * (xr_ref - xl_ref))
+    else:
+        x_ref = float(xl_ref + (mp.nx // 2 + 0.5) * (xr_ref - xl_ref) / mp.nx)
     # 3D: also a cell centre along y (y = 0 is a face for an even cell count; a y-split puts a
     # processor boundary there and interFoam then finds pRefPoint "on 2 domains")
     y_ref = float(-scene.tank.length_m / 2 + (mp.ny // 2 + 0.5) * scene.tank.length_m / mp.ny) if s.dim == 3 else 0.0
@@ -474,7 +484,7 @@ def initial_fields(cp: CasePlan) -> dict:
         return b
 
     d = float(cp.scene.fill_depth_m)
-    alpha = initial_alpha(cp.poly, cp.mesh, d) if cp.settings.mesh_layout == "rows" \
+    alpha = initial_alpha(cp.poly, cp.mesh, d) if cp.mesh.layout == "rows" \
         else omesh.water_fraction(cp.poly, cp.mesh, d)
     return {
         "alpha.water": ("volScalarField", DimensionSet(), alpha, bnd({"type": "zeroGradient"})),
@@ -487,8 +497,10 @@ def initial_fields(cp: CasePlan) -> dict:
 
 def case_files(cp: CasePlan) -> dict:
     """Every dictionary of the case: {relative path: (class, object, location, entries)}."""
-    return {
+    files = {
         "system/blockMeshDict": ("dictionary", "blockMeshDict", "system", block_mesh_dict(cp)),
+    } if cp.mesh.layout != "hybrid" else {}  # hybrid: constant/polyMesh, written by write_case (mesh.write_poly_mesh)
+    return files | {
         "system/controlDict": ("dictionary", "controlDict", "system", control_dict(cp)),
         "system/fvSchemes": ("dictionary", "fvSchemes", "system", fv_schemes(cp)),
         "system/fvSolution": ("dictionary", "fvSolution", "system", fv_solution(cp)),
@@ -511,7 +523,9 @@ def case_meta(cp: CasePlan) -> dict:
         "settings": asdict(cp.settings),
         "end_time_s": cp.end_time_s,
         "n_cells": mp.n_cells,
-        "mesh": {"levels_m": list(mp.levels_m), "nz": list(mp.nz), "nx": mp.nx, "ny": mp.ny},
+        "mesh": {"levels_m": list(mp.levels_m), "nz": list(mp.nz), "nx": mp.nx, "ny": mp.ny, "layout": mp.layout,
+                 # who makes constant/polyMesh: blockMesh (run.prepare) or this package (write_case)
+                 "generator": "openfoam_cases" if mp.layout == "hybrid" else "blockMesh"},
         "gauges": list(cp.gauge_names),
         "gauge_points": [list(p) for p in cp.gauge_points],
         "elevation": cp.elevation,
@@ -651,6 +665,8 @@ def write_case(scene: Scene, case_dir: str | Path, settings: CaseSettings | None
             for rel, (cls, obj, loc, entries) in files.items():
                 _foam(new / rel, cls, obj, entries, loc)
             (new / "constant/6DoF.dat").write_text(table)
+            if cp.mesh.layout == "hybrid":
+                omesh.write_poly_mesh(new / "constant/polyMesh", cp.poly, cp.mesh, scale=cp.L)
             for name, (cls, dims, internal, boundary) in fields.items():
                 _field(new / "0" / name, cls, name, dims, internal, boundary)
             (new / META_NAME).write_text(json.dumps(meta, indent=1))
@@ -700,26 +716,29 @@ def _elevation_columns(poly: np.ndarray, mp: omesh.MeshPlan) -> dict:
     """
     zf = mp.z_faces_m()
     xs_lo, xs_hi = omesh.x_extent_at(poly, float(np.median(poly[:, 1])))
-    # rows whose side edges are vertical at both ends
+    # rows whose side edges are vertical at both ends (hybrid: and above the chamfer columns' bottom cells)
     rows = []
     for j in range(len(zf) - 1):
+        if zf[j] < mp.z_full_m - 1e-12:
+            continue
         l0, r0 = omesh.x_extent_at(poly, zf[j])
         l1, r1 = omesh.x_extent_at(poly, zf[j + 1])
         if abs(l0 - xs_lo) < 1e-9 and abs(l1 - xs_lo) < 1e-9 and abs(r0 - xs_hi) < 1e-9 and abs(r1 - xs_hi) < 1e-9:
             rows.append(j)
     if not rows:
         return {}
-    dx = (xs_hi - xs_lo) / mp.nx
+    fr = mp.fractions()
+    dx_l, dx_r = (fr[1] - fr[0]) * (xs_hi - xs_lo), (fr[-1] - fr[-2]) * (xs_hi - xs_lo)
     zc = [(zf[j] + zf[j + 1]) / 2 for j in rows]
     dz = [zf[j + 1] - zf[j] for j in rows]
     return {
         "z_lo_m": float(zf[rows[0]]),
         "z_hi_m": float(zf[rows[-1] + 1]),
         "dz_m": dz,
-        "left": [[xs_lo + dx / 2, 0.0, z] for z in zc],
-        "right": [[xs_hi - dx / 2, 0.0, z] for z in zc],
-        "x_left_m": xs_lo + dx / 2,
-        "x_right_m": xs_hi - dx / 2,
+        "left": [[xs_lo + dx_l / 2, 0.0, z] for z in zc],
+        "right": [[xs_hi - dx_r / 2, 0.0, z] for z in zc],
+        "x_left_m": xs_lo + dx_l / 2,
+        "x_right_m": xs_hi - dx_r / 2,
     }
 
 

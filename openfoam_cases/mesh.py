@@ -1,4 +1,4 @@
-"""blockMeshDict of a tank's (chamfered) section polygon.
+"""Meshes of a tank's (chamfered) section polygon: blockMeshDict layouts and the hybrid polyMesh.
 
 Layout (the same idea as the v1912 tutorial ``multiphase/interFoam/laminar/sloshingTank2D``,
 whose three blocks are a lower-chamfer trapezoid, a rectangle and an upper-chamfer
@@ -76,6 +76,43 @@ knuckle height to d at the walls but from the floor to d in the middle, so the w
 4 s at 4 mm), 0.24 at 25 % (~1 mm wall rows at 4 mm cells; the strongly tilted top layer under the
 surface lets the corrected snGrad(rho) drift P1 by 4 % in 4 s): use it for 50 % only.
 
+Layout ``"hybrid"`` (``plan(..., layout="hybrid")``; issue #13 item 1, ``TIMINGS.md`` Run H)
+-------------------------------------------------------------------------------------------
+
+Why: the rows layout is exact at rest (the calm surface is a row line with whole rectangular rows on
+both sides, so rho jumps only on faces at z = d where interFoam's ``ghf`` is zero) but its fanned
+chamfer rows shear the cells along the bottom chamfer (63 deg) and put the floor/chamfer knuckle in
+one cell's 153 deg corner, where the 8.66 deg rolls diverge; every C-grid variant mends the bottom
+but tilts the cells the calm surface crosses (cgrid) or squeezes its wall rows to ~1 mm (cgrid-fill
+at 25 %): a structured single-block bottom must put as many layers at the short wall segment above
+the wall knuckle as over the floor. The hybrid layout drops that constraint with hanging nodes:
+
+* vertical grid lines at piecewise-uniform x nodes (``MeshPlan.x_frac``): ``n_l`` cells over the left
+  chamfer's x range, ``n_f`` over the floor, ``n_r`` over the right chamfer (each ``round(range /
+  cell)``), so both floor knuckles are nodes with a vertical line through them (two cells at each
+  153.4 deg knuckle: 90 and 63.4 deg; the 116.6 deg wall knuckle is one cell's corner, 26.6 deg, as
+  in the C-grid);
+* the rows plan's horizontal lines (``levels_m``/``nz``: vertex heights, gauge bands, the fill depth)
+  run from wall to wall above the knuckle height and over the floor below it, exactly as in
+  ``"rows"`` (the top chamfer's rows fan with the same node fractions);
+* over a bottom chamfer each column (x_i..x_i+1) starts with ONE cell from its chamfer segment up to
+  the lowest row line at least ``HYBRID_MIN_FRAC`` (0.4) cells above the segment's higher end (the
+  column at the wall knuckle: up to the first row line above it); above it the column has the rows'
+  rectangles. A row line that the chamfer cuts off ends on a column line:
+  a hanging node on the neighbouring bottom cell's vertical edge. That cell is still a straight-edged
+  quadrilateral (the node lies on its edge), a 7-faced polyhedron for OpenFOAM (v1912 polyMesh allows
+  any polyhedral cell: User Guide 4.1.1).
+
+So the chamfer meets columns at 63.4 deg (26.6 deg non-orthogonal), the worst bottom faces are the
+hanging-node faces (36.5 deg at 4 and 2 mm, 39.5 deg at 3 mm; rows 63.1, cgrid 26.2), the overall
+maximum is the top chamfer's 44.9 deg (all layouts), cells are 0.62-1.6 cell^2 (no thin wall rows:
+about the rows layout's time step), and the calm start is the rows layout's, exact. blockMesh cannot
+make hanging nodes, so this package writes the mesh itself (:func:`poly_mesh`, :func:`write_poly_mesh`:
+``constant/polyMesh`` in the v1912 format, User Guide 4.1.2: internal faces in upper-triangular order,
+owner -> neighbour normals, then the boundary patches ``walls``, ``front``, ``back``), and
+``run.prepare`` skips blockMesh for it. Cells are layer by layer along y (2D: one layer), in
+:func:`cell_polygons` order within a layer; :func:`water_fraction` follows that order.
+
 Trade-off (``TIMINGS.md``, Run D): the cgrid runs the p25 roll through 35 s at 4 mm (the rows
 layout diverges at 10-12 s), but the calm surface now cuts tilted cells, which gives interFoam a
 spurious flow at rest (P1 up to 7.8 Pa, 11 % of rho g depth, at 4 mm; rows: 2.5e-4 Pa), and
@@ -96,6 +133,7 @@ from sloshing import scene as _scene
 __all__ = ["MeshPlan", "MeshError", "plan", "block_mesh_dict", "x_extent_at", "cell_polygons", "water_fraction"]
 
 _EPS = 1e-9
+LAYOUTS = ("rows", "cgrid", "cgrid-fill", "hybrid")
 
 
 def x_extent_at(poly: np.ndarray, z: float) -> tuple[float, float]:
@@ -118,13 +156,23 @@ class MeshPlan:
     dim: int
     length_m: float
     cell_m: float
-    layout: str = "rows"  # "rows" or "cgrid" (module docstring)
-    n_side: tuple[int, int] = (0, 0)  # cgrid: cells along the left / right bottom chamfer
+    layout: str = "rows"  # "rows", "cgrid" or "hybrid" (module docstring)
+    n_side: tuple[int, int] = (0, 0)  # cgrid, hybrid: cells along the left / right bottom chamfer
     k_cgrid: int = 0  # cgrid: levels_m[k_cgrid] is the top of the C-grid block (wall top)
+    # hybrid: node fractions (nx + 1, 0..1) across each row line's width; () = uniform i / nx
+    x_frac: tuple = ()
+    n_cells_2d: int = 0  # hybrid: cells of one y layer (the chamfer columns have fewer than nx * sum(nz))
+    z_full_m: float = 0.0  # hybrid: every column is made of whole rows from this height up
 
     @property
     def n_cells(self) -> int:
+        if self.n_cells_2d:
+            return self.n_cells_2d * self.ny
         return self.nx * sum(self.nz) * self.ny
+
+    def fractions(self) -> np.ndarray:
+        """Node fractions (nx + 1) across a row line's width (uniform unless ``x_frac``)."""
+        return np.asarray(self.x_frac, float) if self.x_frac else np.arange(self.nx + 1) / self.nx
 
     def z_faces_m(self) -> np.ndarray:
         """All horizontal grid-line heights (m), bottom to top."""
@@ -178,8 +226,8 @@ def plan(
     above them) or ``"cgrid-fill"`` (the same C-grid, but its top edge is the calm surface z = d,
     which must lie on the vertical wall: module docstring, "C-grid to the fill depth").
     """
-    if layout not in ("rows", "cgrid", "cgrid-fill"):
-        raise MeshError(f"layout must be 'rows', 'cgrid' or 'cgrid-fill', got {layout!r}")
+    if layout not in LAYOUTS:
+        raise MeshError(f"layout must be one of {', '.join(repr(x) for x in LAYOUTS)}, got {layout!r}")
     poly = np.asarray(poly, dtype=float)
     if not (cell_m > 0 and math.isfinite(cell_m)):
         raise MeshError(f"cell size must be a positive number of metres, got {cell_m!r}")
@@ -251,6 +299,8 @@ def plan(
                 raise MeshError(f"cgrid-fill layout: the fill depth {top} m is not a grid line at cell {cell_m} m "
                                 "(too close to a gauge band or a vertex); use layout='cgrid'")
         return _cgrid_plan(poly, levels, bands, nx, ny, dim, float(length_m), float(cell_m), top_m=top)
+    if layout == "hybrid":
+        return _hybrid_plan(poly, levels, bands, nz, ny, dim, float(length_m), float(cell_m))
     return MeshPlan(tuple(levels), tuple(nz), nx, ny, dim, float(length_m), float(cell_m))
 
 
@@ -316,6 +366,8 @@ def block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
     larger y, which keeps every block right-handed (blockMesh refuses inside-out blocks).
     """
     poly = np.asarray(poly, dtype=float)
+    if mp.layout == "hybrid":
+        raise MeshError("the hybrid layout has hanging nodes: it is written as a polyMesh (write_poly_mesh), not by blockMesh")
     if mp.layout == "cgrid":
         return _cgrid_block_mesh_dict(poly, mp)
     if mp.dim == 2:
@@ -482,7 +534,11 @@ def _cgrid_block_mesh_dict(poly: np.ndarray, mp: MeshPlan) -> dict:
 
 def cell_polygons(poly: np.ndarray, mp: MeshPlan) -> np.ndarray:
     """(n, 4, 2) x-z corners of every cell of one y layer, in blockMesh's cell order per block
-    (x1 fastest, then x2); cells are straight-edged quadrilaterals (counter-clockwise)."""
+    (x1 fastest, then x2); cells are straight-edged quadrilaterals (counter-clockwise). Hybrid: the
+    polyMesh's cell order of one layer (:func:`_hybrid_quads`); a cell with a hanging node is still
+    this quadrilateral (the node lies on its straight edge)."""
+    if mp.layout == "hybrid":
+        return _hybrid_quads(np.asarray(poly, float), mp)[0]
     out = []
     for blk in _blocks(np.asarray(poly, float), mp):
         nd = blk.nodes()
@@ -512,6 +568,9 @@ def water_fraction(poly: np.ndarray, mp: MeshPlan, fill_depth_m: float) -> np.nd
     """Exact water volume fraction of every cell (blockMesh order, 2D or 3D) for a calm surface
     at ``fill_depth_m``, for either layout. For ``rows`` it equals ``case.initial_alpha``."""
     poly = np.asarray(poly, float)
+    if mp.layout == "hybrid":  # poly_mesh: layer by layer, y slowest
+        q = cell_polygons(poly, mp)
+        return np.tile(np.array([min(1.0, _below(c, fill_depth_m) / _area(c)) for c in q]), mp.ny)
     out = []
     for blk in _blocks(poly, mp):
         nd = blk.nodes()
@@ -519,3 +578,211 @@ def water_fraction(poly: np.ndarray, mp: MeshPlan, fill_depth_m: float) -> np.nd
         f = np.array([min(1.0, _below(c, fill_depth_m) / _area(c)) for c in q])
         out.append(np.tile(f, mp.ny))  # blockMesh: x1 fastest, then x2, then x3 (y)
     return np.concatenate(out)
+
+
+# --- hybrid layout: rows over the floor and walls, columns over the bottom chamfers ---------------
+
+HYBRID_MIN_FRAC = 0.4  # a chamfer column's bottom cell is at least this x the cell size tall at its low side
+
+
+def _z_bottom(poly: np.ndarray, x: float) -> float:
+    """Height of the section's lower boundary at ``x`` (convex polygon: the lowest edge crossing)."""
+    zs = []
+    for i in range(len(poly)):
+        (x0, z0), (x1, z1) = poly[i], poly[(i + 1) % len(poly)]
+        if abs(x1 - x0) < _EPS:
+            continue
+        if min(x0, x1) - 1e-12 <= x <= max(x0, x1) + 1e-12:
+            zs.append(z0 + (x - x0) / (x1 - x0) * (z1 - z0))
+    return float(min(zs))
+
+
+def _hybrid_plan(poly, levels, bands, nz, ny, dim, length_m, cell_m) -> MeshPlan:
+    """The rows plan with piecewise-uniform x nodes (left chamfer | floor | right chamfer), so that
+    both floor knuckles are nodes with a vertical grid line through them (module docstring)."""
+    z0, zk, zw = _cgrid_shape(poly)
+    (l0, r0), (lk, rk) = x_extent_at(poly, z0), x_extent_at(poly, zk)
+    if any(levels[k] < zk - 1e-12 for k in bands):
+        raise MeshError("hybrid layout: a gauge on the bottom chamfer is not supported (use layout='rows')")
+    n_l = max(1, int(round((l0 - lk) / cell_m)))
+    n_f = max(1, int(round((r0 - l0) / cell_m)))
+    n_r = max(1, int(round((rk - r0) / cell_m)))
+    xs = np.concatenate([np.linspace(lk, l0, n_l + 1), np.linspace(l0, r0, n_f + 1)[1:], np.linspace(r0, rk, n_r + 1)[1:]])
+    nx = n_l + n_f + n_r
+    frac = tuple(float(f) for f in (xs - lk) / (rk - lk))
+    mp = MeshPlan(tuple(levels), tuple(nz), nx, ny, dim, length_m, cell_m, "hybrid", (n_l, n_r), 0, frac)
+    quads, tops = _hybrid_quads(poly, mp)
+    return MeshPlan(tuple(levels), tuple(nz), nx, ny, dim, length_m, cell_m, "hybrid", (n_l, n_r), 0, frac,
+                    len(quads), float(max(tops)))
+
+
+def _hybrid_quads(poly: np.ndarray, mp: MeshPlan) -> tuple[np.ndarray, list]:
+    """(n, 4, 2) cell corners (counter-clockwise from the lower left) of the hybrid layout, row by row
+    bottom to top and left to right within a row; and each column's bottom-cell top height.
+
+    Columns (x_i..x_i+1, the wall-zone nodes) run from the lower boundary up. Over the floor the
+    lower boundary is a row line, so the column is plain rows. Over a chamfer the column's first cell
+    runs from the chamfer segment up to the lowest row line at least ``HYBRID_MIN_FRAC`` cells above
+    the segment's higher end (the column at a wall knuckle: the first row line above the knuckle, so
+    its wall face is the rows layout's first wall row and a gauge band on the wall stays whole);
+    above it the column has the rows' rectangles. Row lines that the
+    chamfer cuts off end on a column line (a hanging node of the neighbouring bottom cell, which is
+    still a straight-edged quadrilateral). At and above the knuckle height the rows are those of the
+    ``rows`` layout (fanned in the top chamfer rows, with the same node fractions)."""
+    z0, zk, zw = _cgrid_shape(poly)
+    zf = mp.z_faces_m()
+    fr = mp.fractions()
+    lk, rk = x_extent_at(poly, zk)
+    xs = lk + fr * (rk - lk)
+    tops = []
+    for i in range(mp.nx):
+        cb = max(_z_bottom(poly, xs[i]), _z_bottom(poly, xs[i + 1]))
+        if cb <= z0 + 1e-12:
+            tops.append(float(zf[1]))  # over the floor: the first row
+            continue
+        wall = i in (0, mp.nx - 1) and abs(cb - zk) < 1e-12  # the column at a wall knuckle
+        # at a wall knuckle: the first row line above it (the rows plan keeps rows >= 0.3 cell), so the
+        # bottom cell's wall face is the rows layout's first wall row and never swallows a gauge band
+        ok = zf[zf > cb + 1e-12] if wall else zf[zf >= cb + HYBRID_MIN_FRAC * mp.cell_m - 1e-12]
+        if not len(ok):
+            raise MeshError("hybrid layout: no row line above a chamfer column")
+        tops.append(float(ok[0]))
+    out = []
+    for j in range(len(zf) - 1):
+        a, b = zf[j], zf[j + 1]
+        if b <= zk + 1e-12:
+            xa = xb = xs
+        else:
+            (la, ra), (lb, rb) = x_extent_at(poly, a), x_extent_at(poly, b)
+            xa, xb = la + fr * (ra - la), lb + fr * (rb - lb)
+        for i in range(mp.nx):
+            t = tops[i]
+            if abs(b - t) < 1e-12:  # the column's bottom cell
+                out.append([(xs[i], _z_bottom(poly, xs[i])), (xs[i + 1], _z_bottom(poly, xs[i + 1])),
+                            (xb[i + 1], b), (xb[i], b)])
+            elif a >= t - 1e-12:
+                out.append([(xa[i], a), (xa[i + 1], a), (xb[i + 1], b), (xb[i], b)])
+    return np.array(out, float), tops
+
+
+def _poly_topology(quads: np.ndarray) -> tuple[np.ndarray, list]:
+    """Points (m, 2) and, per cell, its vertex ids counter-clockwise, with the hanging nodes that
+    neighbouring cells put on its vertical edges (so that every edge is shared by at most 2 cells)."""
+    key = lambda x, z: (round(float(x) * 1e9), round(float(z) * 1e9))
+    ids: dict = {}
+    pts = []
+    for q in quads:
+        for x, z in q:
+            k = key(x, z)
+            if k not in ids:
+                ids[k] = len(pts)
+                pts.append((float(x), float(z)))
+    by_x: dict = {}
+    for (kx, kz), i in ids.items():
+        by_x.setdefault(kx, []).append((kz, i))
+    for v in by_x.values():
+        v.sort()
+    cells = []
+    for q in quads:
+        c = [ids[key(*p)] for p in q]
+        poly = []
+        for m in range(4):
+            p0, p1 = q[m], q[(m + 1) % 4]
+            poly.append(c[m])
+            k0, k1 = key(*p0), key(*p1)
+            if k0[0] == k1[0]:  # a vertical edge: insert the points strictly between its ends
+                lo, hi = sorted((k0[1], k1[1]))
+                mid = [i for kz, i in by_x[k0[0]] if lo < kz < hi]
+                poly += mid if k1[1] > k0[1] else mid[::-1]
+        cells.append(poly)
+    return np.array(pts), cells
+
+
+def poly_mesh(poly: np.ndarray, mp: MeshPlan, scale: float = 1.0) -> dict:
+    """The hybrid layout as an OpenFOAM polyMesh: {"points": (n, 3), "faces": [[ids]], "owner",
+    "neighbour", "patches": [(name, type, start, size)]}, in ``scale`` units per metre.
+
+    2D: one layer y in [-cell/2, cell/2], front/back ``empty``; 3D: ``ny`` layers over the tank
+    length, front/back walls (as ``block_mesh_dict``). Cells: layer by layer (y slowest), in
+    :func:`cell_polygons` order within a layer. Faces follow the v1912 User Guide 4.1.2 rules:
+    internal faces first, in upper-triangular order (by owner, then neighbour), normals from owner
+    to neighbour (right-hand rule on the point order); then the boundary faces patch by patch,
+    normals outward."""
+    if mp.layout != "hybrid":
+        raise MeshError("poly_mesh writes the hybrid layout only (the others go through blockMesh)")
+    quads, _ = _hybrid_quads(np.asarray(poly, float), mp)
+    pts2, cells = _poly_topology(quads)
+    n2, nc2 = len(pts2), len(cells)
+    if mp.dim == 2:
+        ys = np.array([-mp.cell_m / 2, mp.cell_m / 2])
+    else:
+        ys = np.linspace(-mp.length_m / 2, mp.length_m / 2, mp.ny + 1)
+    nl = len(ys) - 1
+    points = np.concatenate([np.column_stack([pts2[:, 0], np.full(n2, y), pts2[:, 1]]) for y in ys]) * scale
+    # 2D edges: (a, b) in the owner's counter-clockwise order -> cells
+    edges: dict = {}
+    for c, vs in enumerate(cells):
+        for m in range(len(vs)):
+            a, b = vs[m], vs[(m + 1) % len(vs)]
+            edges.setdefault((min(a, b), max(a, b)), []).append((c, a, b))
+    internal, walls = [], []
+    for (lo, hi), users in edges.items():
+        if len(users) > 2:
+            raise MeshError("hybrid layout: an edge is shared by more than two cells (bug)")
+        for lay in range(nl):
+            if len(users) == 2:
+                (c0, a, b), (c1, _, _) = sorted(users)
+                own, nei = lay * nc2 + c0, lay * nc2 + c1
+                # counter-clockwise a -> b of the owner: outward normal (x, z) = (dz, -dx); the quad
+                # (a, a', b', b) with ' = next y plane has that normal (right-hand rule)
+                internal.append((own, nei, [a + lay * n2, a + (lay + 1) * n2, b + (lay + 1) * n2, b + lay * n2]))
+            else:
+                c0, a, b = users[0]
+                walls.append((lay * nc2 + c0, [a + lay * n2, a + (lay + 1) * n2, b + (lay + 1) * n2, b + lay * n2]))
+    # y-planes: a cell polygon counter-clockwise in (x, z) has its normal along -y
+    for lay in range(1, nl):
+        for c, vs in enumerate(cells):
+            internal.append(((lay - 1) * nc2 + c, lay * nc2 + c, [v + lay * n2 for v in vs[::-1]]))
+    front = [(c, [v for v in vs]) for c, vs in enumerate(cells)]  # y = ys[0], outward -y
+    back = [((nl - 1) * nc2 + c, [v + nl * n2 for v in vs[::-1]]) for c, vs in enumerate(cells)]
+    internal.sort(key=lambda f: (f[0], f[1]))
+    faces = [f[2] for f in internal]
+    owner = [f[0] for f in internal]
+    neighbour = [f[1] for f in internal]
+    side_type = "empty" if mp.dim == 2 else "wall"
+    patches = []
+    for name, typ, lst in (("walls", "wall", sorted(walls)), ("front", side_type, front), ("back", side_type, back)):
+        patches.append((name, typ, len(faces), len(lst)))
+        faces += [f for _, f in lst]
+        owner += [o for o, _ in lst]
+    return {"points": points, "faces": faces, "owner": owner, "neighbour": neighbour, "patches": patches,
+            "n_cells": nl * nc2}
+
+
+def write_poly_mesh(directory, poly: np.ndarray, mp: MeshPlan, scale: float = 1.0) -> dict:
+    """Write :func:`poly_mesh` as ASCII ``points``, ``faces``, ``owner``, ``neighbour``, ``boundary`` into
+    ``directory`` (``constant/polyMesh``); returns the mesh dict."""
+    from pathlib import Path
+
+    m = poly_mesh(poly, mp, scale)
+    d = Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    note = (f'"nPoints: {len(m["points"])} nCells: {m["n_cells"]} nFaces: {len(m["faces"])} '
+            f'nInternalFaces: {len(m["neighbour"])}"')
+
+    def head(cls, obj, extra=""):
+        return ("FoamFile\n{\n    version     2.0;\n    format      ascii;\n"
+                f"    class       {cls};\n{extra}    location    \"constant/polyMesh\";\n    object      {obj};\n}}\n\n")
+
+    pts = "\n".join(f"({x:.12g} {y:.12g} {z:.12g})" for x, y, z in m["points"])
+    (d / "points").write_text(head("vectorField", "points") + f"{len(m['points'])}\n(\n{pts}\n)\n")
+    fcs = "\n".join(f"{len(f)}(" + " ".join(map(str, f)) + ")" for f in m["faces"])
+    (d / "faces").write_text(head("faceList", "faces") + f"{len(m['faces'])}\n(\n{fcs}\n)\n")
+    for name, lst in (("owner", m["owner"]), ("neighbour", m["neighbour"])):
+        body = "\n".join(map(str, lst))
+        (d / name).write_text(head("labelList", name, f"    note        {note};\n") + f"{len(lst)}\n(\n{body}\n)\n")
+    bnd = "\n".join(f"    {n}\n    {{\n        type            {t};\n" + ("        inGroups        List<word> 1(wall);\n" if t == "wall" else "")
+                    + f"        nFaces          {size};\n        startFace       {start};\n    }}"
+                    for n, t, start, size in m["patches"])
+    (d / "boundary").write_text(head("polyBoundaryMesh", "boundary") + f"{len(m['patches'])}\n(\n{bnd}\n)\n")
+    return m

@@ -1,4 +1,4 @@
-"""Run a generated case (blockMesh, checkMesh, [decomposePar], interFoam) and collect probes.
+"""Run a generated case ([blockMesh], checkMesh, [decomposePar], interFoam) and collect probes.
 
 Parallel runs (``threads > 1``): ``decomposePar`` with the case's method (``scotch`` by
 default; where the installed OpenFOAM has only the dummy scotch library, as Debian's v1912
@@ -235,13 +235,16 @@ def _run_tool(args: list[str], case: Path, log_name: str, env: dict) -> Path:
 
 
 def prepare(case_dir: str | Path, threads: int = 1) -> dict:
-    """blockMesh + checkMesh (+ decomposePar) in a case written by ``case.write_case``."""
+    """blockMesh + checkMesh (+ decomposePar) in a case written by ``case.write_case``. A case whose
+    mesh this package wrote itself (the hybrid layout: ``meta["mesh"]["generator"] == "openfoam_cases"``,
+    ``constant/polyMesh`` from ``mesh.write_poly_mesh``) skips blockMesh."""
     case = Path(case_dir)
     meta = ocase.load_meta(case)
     env = foam_env()
     for b in ("blockMesh", "checkMesh"):
         _need(b, env)
-    _run_tool(["blockMesh"], case, "log.blockMesh", env)
+    if meta.get("mesh", {}).get("generator", "blockMesh") == "blockMesh":
+        _run_tool(["blockMesh"], case, "log.blockMesh", env)
     log = _run_tool(["checkMesh"], case, "log.checkMesh", env)
     txt = log.read_text(errors="replace")
     m = re.search(r"cells:\s+(\d+)", txt)

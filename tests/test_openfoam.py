@@ -241,8 +241,14 @@ def test_case_files_are_well_formed(tmp_path, name):
     fs = FoamFile(tmp_path / "lim/system/fvSchemes")
     assert tuple(fs["laplacianSchemes"]["default"]) == ("Gauss", "linear", "limited", "corrected", 0.33)
     assert tuple(fs["snGradSchemes"]["default"]) == ("limited", "corrected", 0.33)
-    bm = FoamFile(c / "system/blockMeshDict")
-    assert bm["scale"] == 1000.0 and len(bm["vertices"]) == 4 * (len(meta["mesh"]["levels_m"]))
+    # the default hybrid layout is written as constant/polyMesh (mesh.write_poly_mesh), no blockMeshDict
+    assert meta["mesh"]["layout"] == "hybrid" and meta["mesh"]["generator"] == "openfoam_cases"
+    assert not (c / "system/blockMeshDict").exists()
+    assert int((c / "constant/polyMesh/owner").read_text().split("nCells: ")[1].split()[0]) == meta["n_cells"]
+    rows = oc.write_case(sc, tmp_path / "rows", cell_m=0.006, mesh_layout="rows")
+    bm = FoamFile(tmp_path / "rows/system/blockMeshDict")
+    assert bm["scale"] == 1000.0 and len(bm["vertices"]) == 4 * (len(rows["mesh"]["levels_m"]))
+    assert not (tmp_path / "rows/constant/polyMesh").exists()
     a = np.asarray(FoamFieldFile(c / "0/alpha.water").internal_field)
     assert a.shape == (meta["n_cells"],) and a.min() >= 0 and a.max() <= 1
     for f in ("0/U", "0/p_rgh", "constant/g", "constant/hRef", "constant/transportProperties"):
@@ -365,7 +371,7 @@ def test_missing_interfoam_is_a_one_line_error(tmp_path, monkeypatch):
 @pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
 def test_blockmesh_and_checkmesh_pass(tmp_path, name):
     sc = _scene(name)
-    meta = oc.write_case(sc, tmp_path / "c", cell_m=0.004, end_time_s=0.1)
+    meta = oc.write_case(sc, tmp_path / "c", cell_m=0.004, end_time_s=0.1, mesh_layout="rows")
     meta = oc.prepare(tmp_path / "c")
     cm = meta["check_mesh"]
     # checkMesh's own limits: non-orthogonality < 70 deg (v1912 primitiveMeshCheck nonOrthThreshold);
@@ -478,8 +484,9 @@ def test_si_units_diverge_mm_units_run(tmp_path):
     """
     out = tmp_path / "si.nc"
     out.write_text("stale")  # an old file must not survive a failed run
+    # the finding is about the rows layout's mesh (package docstring), so that layout is named
     r = _cli("run", "p25-rest", "--cell-m", "0.004", "--end-time", "0.2", "--length-scale", "1",
-             "--case-dir", str(tmp_path / "si"), "--out", str(out), "--quiet")
+             "--mesh-layout", "rows", "--case-dir", str(tmp_path / "si"), "--out", str(out), "--quiet")
     assert r.returncode == 4, r.stderr
     lines = [ln for ln in r.stderr.strip().splitlines() if ".previous" not in ln]  # + sloshing.outputs' own line
     assert len(lines) == 1 and "log.interFoam" in lines[0], r.stderr
@@ -487,8 +494,8 @@ def test_si_units_diverge_mm_units_run(tmp_path):
     # issue #10 item 4: the older file is not destroyed either; it waits as <out>.previous
     assert (tmp_path / "si.nc.previous").read_text() == "stale"
     out_mm = tmp_path / "mm.nc"
-    r = _cli("run", "p25-rest", "--cell-m", "0.004", "--end-time", "0.2", "--case-dir", str(tmp_path / "mm"),
-             "--out", str(out_mm), "--quiet")
+    r = _cli("run", "p25-rest", "--cell-m", "0.004", "--end-time", "0.2", "--mesh-layout", "rows",
+             "--case-dir", str(tmp_path / "mm"), "--out", str(out_mm), "--quiet")
     assert r.returncode == 0, r.stderr
     ds = sprobes.open(out_mm)
     assert float(ds.time[-1]) == pytest.approx(0.2, abs=1e-6)
@@ -500,7 +507,8 @@ def test_diverging_run_is_killed_early_with_a_one_line_reason(tmp_path):
     before OpenFOAM's own SIGFPE, with what/when in one line, and the CLI leaves no file."""
     sc = _scene("p25-rest")
     with pytest.raises(oc.OpenFOAMDivergedError) as exc:
-        oc.run(sc, cell_m=0.004, end_time_s=0.2, case_dir=tmp_path / "c", length_scale=1.0, progress=False)
+        oc.run(sc, cell_m=0.004, end_time_s=0.2, case_dir=tmp_path / "c", length_scale=1.0, mesh_layout="rows",
+               progress=False)
     msg = str(exc.value)
     assert "\n" not in msg and "diverged" in msg and "log.interFoam" in msg
     m = re.search(r"at t = (\S+) s \(time step (\d+)\)", msg)
@@ -509,7 +517,7 @@ def test_diverging_run_is_killed_early_with_a_one_line_reason(tmp_path):
     out = tmp_path / "p.nc"
     out.write_text("stale")
     r = _cli("run", "p25-rest", "--cell-m", "0.004", "--end-time", "0.2", "--length-scale", "1",
-             "--case-dir", str(tmp_path / "cli"), "--out", str(out), "--quiet")
+             "--mesh-layout", "rows", "--case-dir", str(tmp_path / "cli"), "--out", str(out), "--quiet")
     lines = [ln for ln in r.stderr.strip().splitlines() if ".previous" not in ln]
     assert r.returncode == 4 and len(lines) == 1 and "diverged" in r.stderr, r.stderr
     assert not out.exists() and (tmp_path / "p.nc.previous").read_text() == "stale"
@@ -550,13 +558,19 @@ def test_free_decay_frequency_matches_linear_theory(tmp_path):
 
 @needs_of
 def test_3d_case_runs_and_holds_hydrostatics(tmp_path):
-    """3D: the section extruded over the 0.38 m length (front/back walls), 10 mm cells, 0.1 s at rest."""
-    sc = _scene("p25-rest")
+    """3D: the section extruded over the 0.38 m length (front/back walls), 10 mm cells, 0.1 s at rest.
+    50 % fill: at 10 mm the 25 % surface (12.5 mm above the chamfer knuckle) lies in the row over the
+    hybrid layout's chamfer-column cells, which is not an exact calm start (P1 2.8 Pa = 3.8 % in 2D over
+    1 s; exact from 8 mm down: TIMINGS.md, Run H)."""
+    sc = _scene("p50-rest")
     ds = oc.run(sc, cell_m=0.01, end_time_s=0.1, threads=2, dim=3, case_dir=tmp_path / "c", progress=False)
-    assert ds.attrs["dim"] == 3 and ds.attrs["n_elements"] == 30 * 38 * sum(ocase.load_meta(tmp_path / "c")["mesh"]["nz"])
+    meta = ocase.load_meta(tmp_path / "c")
+    assert ds.attrs["dim"] == 3 and ds.attrs["n_elements"] == meta["n_cells"] == 38 * omesh.plan(
+        sc.section_polygon(), 0.01, fill_depth_m=sc.fill_depth_m, gauges_xz=[(g.x_m, g.z_m) for g in sc.gauges],
+        layout="hybrid").n_cells_2d
     depth_pa = sc.water.density_kg_m3 * sc.gravity_m_s2 * (sc.fill_depth_m - sc.gauge("P1").z_m)
-    # issue #2 tolerance, as in 2D
-    assert np.abs(ds.pressure.sel(probe="P1").values).max() <= 0.02 * depth_pa
+    # issue #13 item 1 tolerance (+-1 %), as in 2D
+    assert np.abs(ds.pressure.sel(probe="P1").values).max() <= 0.01 * depth_pa
 
 
 # ---------------------------------------------------------------------------------------
@@ -726,7 +740,7 @@ def test_hierarchical_fallback_splits_any_rank_count(n, cells, expect):
 # by dictionary with the builders: identical except decomposeParDict, now scotch + hierarchicalCoeffs,
 # and the 3D pRefPoint's y, moved from a face to a cell centre)
 _PINNED = {
-    "sway2d": ("p25-sway-1.08hz-6.52mm", dict(dim=2, cell_m=0.006, threads=2, end_time_s=2.0),
+    "sway2d": ("p25-sway-1.08hz-6.52mm", dict(dim=2, cell_m=0.006, threads=2, end_time_s=2.0, mesh_layout="rows"),
                dict(n_cells=1850, nz=[7, 1, 1, 1, 18, 1, 1, 5, 1, 1], n_vertices=44, n_blocks=50, alpha_sum=500.0,
                     p_ref_point=[2.0410000000000013, 0.0, 207.95], p_ref_value=-1836057.2580000001,
                     n_alpha_probes=42, n_table=1251)),
@@ -734,7 +748,7 @@ _PINNED = {
                      dict(n_cells=1800, nz=[0, 1, 1, 1, 24, 1, 1, 5, 1, 1], n_vertices=56, n_blocks=90,
                           alpha_sum=374.05079204794276, p_ref_point=[2.0410000000000013, 0.0, 207.95],
                           p_ref_value=-1836057.2580000001, n_alpha_probes=54, n_table=1251)),
-    "rest3d": ("p25-rest", dict(dim=3, cell_m=0.01, threads=2, end_time_s=0.1),
+    "rest3d": ("p25-rest", dict(dim=3, cell_m=0.01, threads=2, end_time_s=0.1, mesh_layout="rows"),
                dict(n_cells=22800, nz=[4, 1, 11, 1, 2, 1], n_vertices=28, n_blocks=30, alpha_sum=5985.0,
                     # y: 0 before, a face of the 38 cells along y (a y-split failed: "found on 2 domains")
                     p_ref_point=[3.570000000000004, 5.000000000000004, 202.9], p_ref_value=-1776410.496, n_alpha_probes=24,
@@ -891,7 +905,7 @@ def _cell_of(cells: np.ndarray, pt) -> list[int]:
 
 
 @pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
-@pytest.mark.parametrize("layout", ["rows", "cgrid", "cgrid-fill"])
+@pytest.mark.parametrize("layout", ["rows", "cgrid", "cgrid-fill", "hybrid"])
 def test_wave_lines_sample_each_crossed_cell_once_and_read_zero_at_rest(name, layout):
     """One point per cell the line x = x_w crosses, strictly inside it, sorted in z, spanning the line;
     the calm water fraction (mesh.water_fraction) read on them gives elevation 0 within half a cell."""
@@ -994,3 +1008,144 @@ def test_missing_wave_output_fails_a_finished_case_but_not_a_partial_one(tmp_pat
         oprobes.read_case_probes(c, meta)
     ds = orun.partial_dataset(sc, c)
     assert ds.attrs["complete"] == 0 and not sprobes.has_elevation(ds) and ds.sizes["time"] == 2
+
+
+# ---------------------------------------------------------------------------------------
+# hybrid layout (issue #13 item 1): rows over the floor and walls, columns over the bottom chamfers
+
+def _hybrid_non_orthogonality_deg(poly, mp):
+    """checkMesh's non-orthogonality of every face of the hybrid mesh (one layer), hanging nodes included:
+    internal faces, the angle between the face normal and the owner->neighbour centroid vector; wall faces,
+    the cell centroid -> face centre vector (v1912 primitiveMeshTools). Rows of (angle, z of the face)."""
+    quads = omesh.cell_polygons(poly, mp)
+    pts, cells = omesh._poly_topology(quads)
+    cen = np.array([_centroid(q) for q in quads])
+    edges = {}
+    for c, vs in enumerate(cells):
+        for m in range(len(vs)):
+            a, b = vs[m], vs[(m + 1) % len(vs)]
+            edges.setdefault((min(a, b), max(a, b)), []).append(c)
+    out = []
+    for (a, b), users in edges.items():
+        assert len(users) <= 2, "an edge has at most two cells"
+        pa, pb = pts[a], pts[b]
+        t = pb - pa
+        nrm = np.array([t[1], -t[0]]) / np.linalg.norm(t)
+        d = cen[users[1]] - cen[users[0]] if len(users) == 2 else 0.5 * (pa + pb) - cen[users[0]]
+        out.append((math.degrees(math.acos(min(1.0, abs(float(nrm @ d)) / np.linalg.norm(d)))), 0.5 * (pa[1] + pb[1])))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+@pytest.mark.parametrize("cell", [0.004, 0.003, 0.002])
+def test_hybrid_layout_has_no_sheared_knuckle_cells(name, cell):
+    """The rows layout's defect (63 deg faces along the bottom chamfer, the floor/chamfer knuckle one cell's
+    153 deg corner) is gone: both floor knuckles are nodes with a vertical grid line through them, and over the
+    chamfer the columns meet it at 63.4 deg (26.6 deg non-orthogonal). The worst bottom faces are the
+    hanging-node faces between a chamfer column's bottom cell and its neighbour's rows: measured 36.5 deg
+    (4 and 2 mm) and 39.5 deg (3 mm), bound 40 (rows: 63.1); above the wall top the 45 deg top chamfer's
+    fanned rows as in every layout (44.9 deg max, bound 45.5)."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    mp = _plan(sc, cell, "hybrid")
+    no = _hybrid_non_orthogonality_deg(poly, mp)
+    bottom = no[no[:, 1] < 0.16 - 1e-6, 0]
+    assert bottom.max() < 40.0, bottom.max()
+    assert no[:, 0].max() < 45.5
+    zf = mp.z_faces_m()
+    (l0, r0) = omesh.x_extent_at(poly, 0.0)
+    xs = omesh.x_extent_at(poly, 0.1)[0] + mp.fractions() * np.diff(omesh.x_extent_at(poly, 0.1))[0]
+    assert np.min(np.abs(xs - l0)) < 1e-12 and np.min(np.abs(xs - r0)) < 1e-12  # the knuckles are nodes
+    quads = omesh.cell_polygons(poly, mp)
+    dg1, dg2 = quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1]
+    areas = 0.5 * (dg1[:, 0] * dg2[:, 1] - dg1[:, 1] * dg2[:, 0])
+    # no sliver: the smallest cell is a chamfer column's bottom cell, >= 0.6 cell^2 (measured 0.62-0.71)
+    assert areas.min() > 0.6 * cell ** 2
+    assert len(quads) == mp.n_cells and np.min(np.diff(zf)) >= 0.3 * cell - 1e-12
+
+
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+@pytest.mark.parametrize("cell", [0.004, 0.003, 0.002])
+def test_hybrid_calm_start_is_exact(name, cell):
+    """The calm surface is a row line from wall to wall with whole rectangular rows on both sides (the rows
+    layout's exact start, TIMINGS.md Run E: interFoam's -ghf snGrad(rho) balances only where rho jumps on
+    faces at z = d): every cell is all water or all air, the water fraction holds the fill's area to
+    round-off, and each gauge on a wall sits at the centre of one wall face."""
+    sc = _scene(name)
+    poly = sc.section_polygon()
+    mp = _plan(sc, cell, "hybrid")
+    quads = omesh.cell_polygons(poly, mp)
+    alpha = omesh.water_fraction(poly, mp, sc.fill_depth_m)
+    assert np.all((alpha == 0.0) | (alpha == 1.0))
+    dg1, dg2 = quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1]
+    areas = 0.5 * (dg1[:, 0] * dg2[:, 1] - dg1[:, 1] * dg2[:, 0])
+    assert areas.sum() == pytest.approx(abs(_poly_area(poly)), rel=1e-12)
+    assert float(np.dot(alpha, areas)) == pytest.approx(sc.water_area_m2(), rel=1e-12)
+    d = sc.fill_depth_m
+    near = [q for q in quads if q[:, 1].min() > d - 2.5 * cell and q[:, 1].max() < d + 2.5 * cell]
+    for q in near:  # two rows under and over the surface: axis-aligned rectangles
+        assert np.allclose(q[:, 1], [q[0, 1], q[0, 1], q[2, 1], q[2, 1]], atol=1e-12)
+        assert np.allclose(q[:, 0], [q[0, 0], q[1, 0], q[1, 0], q[0, 0]], atol=1e-12)
+    assert min(abs(q[:, 1] - d).min() for q in quads) < 1e-12
+    pts = np.concatenate([0.5 * (q + np.roll(q, -1, axis=0)) for q in quads])
+    for g in sc.gauges:
+        if omesh._on_sloped_edge(poly, g.x_m, g.z_m):
+            assert np.min(np.hypot(pts[:, 0] - g.x_m, pts[:, 1] - g.z_m)) < 1e-9, g.name
+
+
+def test_hybrid_refuses_what_it_cannot_mesh():
+    box = np.array([[-0.1, 0.0], [0.1, 0.0], [0.1, 0.2], [-0.1, 0.2]])
+    with pytest.raises(omesh.MeshError, match="cgrid layout needs"):
+        omesh.plan(box, 0.01, layout="hybrid")
+    sc = _scene("p25-rest")
+    with pytest.raises(omesh.MeshError, match="bottom chamfer"):
+        omesh.plan(sc.section_polygon(), 0.004, gauges_xz=[(0.11, 0.02)], layout="hybrid")
+    with pytest.raises(omesh.MeshError, match="polyMesh"):
+        omesh.block_mesh_dict(sc.section_polygon(), _plan(sc, 0.004, "hybrid"))
+
+
+@needs_of
+@pytest.mark.parametrize("name,dim,cell", [("p25-rest", 2, 0.004), ("p50-rest", 2, 0.004), ("p25-rest", 2, 0.003),
+                                           ("p50-rest", 2, 0.002), ("p25-rest", 3, 0.01)])
+def test_hybrid_poly_mesh_passes_checkmesh_and_is_what_mesh_py_computes(tmp_path, name, dim, cell):
+    """The polyMesh that write_case writes for the hybrid layout: checkMesh passes every check ("Mesh OK",
+    upper-triangular order, outward boundary normals), with max non-orthogonality 44.9 deg (the top chamfer's
+    fanned rows, as in every layout; bound 45.5) and max skewness 1.90 at 4 mm (bound 2.5); its cell centres
+    are those of mesh.cell_polygons in the written order (so the water fraction is exact for the real mesh)."""
+    sc = _scene(name)
+    c = tmp_path / "c"
+    meta = oc.write_case(sc, c, cell_m=cell, end_time_s=0.1, dim=dim, mesh_layout="hybrid")
+    assert meta["mesh"]["generator"] == "openfoam_cases" and not (c / "system/blockMeshDict").exists()
+    env = orun.foam_env()
+    txt = subprocess.run(["checkMesh"], cwd=c, env=env, capture_output=True, text=True, check=True).stdout
+    assert "Mesh OK." in txt, txt[-3000:]
+    assert int(re.search(r"cells:\s+(\d+)", txt).group(1)) == meta["n_cells"]
+    assert float(re.search(r"non-orthogonality Max: (\S+)", txt).group(1)) < 45.5
+    assert float(re.search(r"Max skewness = (\S+)", txt).group(1)) < 2.5
+    subprocess.run(["postProcess", "-func", "writeCellCentres", "-time", "0"], cwd=c, env=env,
+                   capture_output=True, check=True)
+    got = np.stack([np.asarray(FoamFieldFile(c / f"0/C{a}").internal_field) / 1000.0 for a in "xz"], axis=1)
+    cp = ocase.plan_case(sc, ocase.settings_with(None, cell_m=cell, dim=dim, mesh_layout="hybrid"))
+    cen = np.array([_centroid(q) for q in omesh.cell_polygons(cp.poly, cp.mesh)])
+    assert np.abs(got - np.tile(cen, (cp.mesh.ny, 1))).max() < 1e-9
+    alpha = np.asarray(FoamFieldFile(c / "0/alpha.water").internal_field, float)
+    subprocess.run(["postProcess", "-func", "writeCellVolumes", "-time", "0"], cwd=c, env=env, capture_output=True,
+                   check=True)
+    vol = np.asarray(FoamFieldFile(c / "0/V").internal_field, float)
+    thick = cell if dim == 2 else sc.tank.length_m
+    assert float(np.dot(alpha, vol)) / 1e9 / thick == pytest.approx(sc.water_area_m2(), rel=1e-9)
+
+
+@needs_of
+@pytest.mark.parametrize("name", ["p25-rest", "p50-rest"])
+def test_hybrid_holds_hydrostatics_at_rest(tmp_path, name):
+    """issue #13 item 1: at rest every wet gauge within +-1 % of rho g depth (dry gauges 0.05 Pa, as in the
+    rows test), for the hybrid layout at 4 mm over 1 s: measured 2.5e-4 Pa at P1 for 25 % fill (0.0003 % of
+    73.4 Pa; the cgrid: 7.8 Pa, 11 %), in 216 steps, the maxDeltaT cap (no spurious flow sets the step)."""
+    sc = _scene(name)
+    ds = oc.run(sc, cell_m=0.004, end_time_s=1.0, case_dir=tmp_path / "c", mesh_layout="hybrid", progress=False)
+    for g in sc.gauges:
+        scale = sc.water.density_kg_m3 * sc.gravity_m_s2 * max(sc.fill_depth_m - g.z_m, 0.0)
+        bound = 0.01 * scale if scale > 0 else 0.05
+        assert np.abs(ds.pressure.sel(probe=g.name).values).max() <= bound, g.name
+    assert ds.attrs["n_steps"] <= 1.05 * (1.0 / 5e-3) + 20
