@@ -22,6 +22,14 @@ rho_b = rho0. These are DualSPHysics' choices (JSphGpu_mdbc, "DBC vel=0" slip mo
 velocity stays the wall velocity). The boundary pressure then follows from the Tait EOS; the
 boundary's own continuity equation is not used.
 
+The result is clamped to the density band the fluid itself must stay in ([(1 - rho_band), (1 + rho_band)]
+rho0, Numerics.rho_band; the air's band for air walls): the fit is a first-order extrapolation of fluid
+densities, so a value beyond the fluid's own band carries no state of the fluid, only the conditioning of
+a one-sided, sparse ghost neighbourhood. Unclamped, such a fit stopped a 2D p25 sway (dp 5 mm, coefsound 20,
+mDBC) at t = 10.84 s with a negative time-step bound, -4.6e-12 s, which a local sound speed c0 (rho/rho0)^3
+(eq. 20) gives for a wall density near -500 rho0, 45 ms after a fluid particle of the run-up sheet at the
+right wall had left its band.
+
 In 2D (x-z plane, y = 0) the y row and column of A are replaced by identity, so the same 4 x 4
 solve gives the 3 x 3 result.
 """
@@ -33,7 +41,7 @@ import warp as wp
 from .eos import Material, tait_pressure
 from .geometry import inward_planes, wall_distance
 from .kernels import wendland_f, wendland_w
-from .model import Clock, Params, Particles, pack_pr
+from .model import Clock, Params, Particles, density_band, pack_pr
 from .motion import Motion, motion_sample_q, rigid_pos
 
 
@@ -114,6 +122,8 @@ def mdbc_density(prm: Params, mats: wp.array(dtype=Material), mo: Motion, grid: 
         r = rho_ref + sol[0] + wp.dot(P.pos[i] - g, wp.vec3(sol[1], sol[2], sol[3]))
     elif A[0, 0] > 0.0:
         r = rho_ref + rhs[0] / A[0, 0]
+    lo, hi = density_band(prm, P.mat[i])
+    r = wp.clamp(r, (1.0 - lo) * rho_ref, (1.0 + hi) * rho_ref)   # module doc: the fit is bounded by the fluid's band
     prs = tait_pressure(r, mat)
     P.rho[i] = r
     P.prs[i] = prs

@@ -26,7 +26,7 @@ import warp as wp
 
 from .eos import Material, tait_pressure
 from .model import (ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, ERR_STRAYS, Clock, Lists, Params,
-                    Particles, Rates, pack_pr, pack_vp, raise_error, record_event)
+                    Particles, Rates, density_band, pack_pr, pack_vp, raise_error, record_event)
 
 KIND_ASIDE = wp.constant(2)
 PARK = wp.constant(wp.vec3(1.0e3, 1.0e3, 1.0e3))   # where set-aside particles wait [m]: far from any tank
@@ -125,11 +125,7 @@ def outside_tank(prm: Params, planes: wp.array(dtype=wp.vec3), pt: wp.vec3) -> i
 def density_out_of_band(prm: Params, r: float, mat: Material, mat_id: int) -> int:
     """1 when a fluid density leaves its phase's band: [(1 - rho_lo), (1 + rho_hi)] rho0 for water (material 0),
     [(1 - rho_lo_air), (1 + rho_hi_air)] rho0_air for air (two-phase, docs/TWO_PHASE.md Sec. 1.9)."""
-    lo = prm.rho_lo
-    hi = prm.rho_hi
-    if mat_id != 0:
-        lo = prm.rho_lo_air
-        hi = prm.rho_hi_air
+    lo, hi = density_band(prm, mat_id)
     if r < (1.0 - lo) * mat.rho0 or r > (1.0 + hi) * mat.rho0:
         return 1
     return 0

@@ -319,6 +319,15 @@ def raise_error(C: Clock, code: int, idx: int, p: wp.vec3):
 
 
 @wp.func
+def density_band(prm: Params, mat_id: int):
+    """(lo, hi): the allowed density band [(1 - lo), (1 + hi)] rho0 of material mat_id, relative: water (0) rho_lo,
+    rho_hi (Numerics.rho_band); air (two-phase) rho_lo_air, rho_hi_air (docs/TWO_PHASE.md Sec. 1.9) [-]."""
+    if mat_id != 0:
+        return prm.rho_lo_air, prm.rho_hi_air
+    return prm.rho_lo, prm.rho_hi
+
+
+@wp.func
 def unpack_xyz(a: wp.vec4):
     return wp.vec3(a[0], a[1], a[2])
 

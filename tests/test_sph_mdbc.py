@@ -89,3 +89,32 @@ def test_boundary_fit_reproduces_a_linear_density_field(dim):
 
 
 # the mDBC tank at rest (p50-rest, +-2 % of rho g d at P1): tests/test_sph_hydrostatic.py
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_boundary_fit_is_clamped_to_the_fluids_density_band(dim):
+    """The fit extrapolates fluid densities; beyond the band the fluid itself must stay in (rho_band 0.2:
+    [800, 1200] kg/m^3) it is clamped to the band's edge (sph/boundary.py), inside it unchanged. A steep linear
+    field, 850 ... 1160 kg/m^3 in the fluid, extrapolates below 800 at the floor's deeper layers."""
+    case = sph.box_case("box", 0.2, 0.1, 0.2, 0.08, length=0.1)
+    dp = 0.01 if dim == 2 else 0.012
+    s = sph.Solver(case, sph.RunConfig.flat(dim=dim, dp=dp, device="cpu", progress=False, boundary="mdbc"))
+    pos = s.state.pos.numpy().astype(float)
+    b = s.state.kind.numpy() != 0
+    rho = (1000.0 + 4000.0 * (pos[:, 2] - 0.04)).astype(np.float32)
+    assert rho[~b].min() > 800.0 and rho[~b].max() < 1200.0
+    s.state.rho.assign(rho)
+    s.boundary_density(0.0)
+    got = s.state.rho.numpy().astype(float)[b]
+    want = 1000.0 + 4000.0 * (pos[b, 2] - 0.04)
+    ghost = s.state.ghost.numpy().astype(float)[b]
+    full = _det_a(ghost, pos[~b], s.particles()["mass"][0] / rho[~b].astype(float), s.h,
+                  s.model.params.ad) > 2e-3
+    assert got.min() >= 800.0 - 1e-3 and got.max() <= 1200.0 + 1e-3
+    below = full & (want < 800.0 - 1.0)
+    inside = full & (want > 800.0 + 1.0) & (want < 1200.0 - 1.0)
+    assert below.sum() > 5 and inside.sum() > 5
+    np.testing.assert_allclose(got[below], 800.0, atol=1e-3)
+    # inside the band the first-order fit is untouched, to the linear-field test's float32 tolerance (the fit
+    # solves for rho - rho0, so the steeper field does not raise the round-off: 3.7e-4 measured in 3D)
+    assert np.abs(got[inside] - want[inside]).max() < 5e-3
