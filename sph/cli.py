@@ -129,6 +129,18 @@ def _one_line(text: str, argv=()) -> str:
     return msg or title
 
 
+def _preset_default(args) -> RunArgs:
+    """RunArgs defaults from the preset named by ``--preset NAME`` / ``--preset=NAME`` (sph/presets.py; the last
+    one given), so that every other flag overrides the preset's value, as RunConfig.flat does."""
+    name = "paper"
+    for k, a in enumerate(args):
+        if a == "--preset" and k + 1 < len(args):
+            name = args[k + 1]
+        elif a.startswith("--preset="):
+            name = a.split("=", 1)[1]
+    return RunArgs(scene=tyro.MISSING, config=RunConfig.flat(preset=name))
+
+
 def parse(argv) -> RunArgs:
     """RunArgs from the command line; SystemExit(2) with a one-line message on bad input."""
     argv = list(argv)
@@ -144,14 +156,19 @@ def parse(argv) -> RunArgs:
         print(f"sph: error: unknown command {argv[0]!r} (usage: {USAGE})", file=sys.stderr)
         raise SystemExit(2)
     conf = (tyro.conf.OmitArgPrefixes,)     # flat flags (--coefsound); booleans as --shifting / --no-shifting
+    try:
+        default = _preset_default(argv[1:])   # --preset NAME: the parser's defaults are that preset's options
+    except ValueError as e:
+        print(f"sph: error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
     if any(a in ("-h", "--help") for a in argv[1:]):
-        return tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf)
+        return tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf, default=default)
     err = io.StringIO()
     columns = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = "400"           # tyro's box wide enough that its message is not wrapped
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(err):
-            return tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf)
+            return tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf, default=default)
     except SystemExit as e:
         if e.code not in (0, None):
             print(f"sph: error: {_one_line(err.getvalue(), argv[1:])}", file=sys.stderr)

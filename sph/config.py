@@ -119,6 +119,8 @@ class Control:
     """wall seconds between host reads of the error and progress flags [s]"""
     progress: bool = True
     """progress lines on stderr"""
+    preset: str = "paper"
+    """named option set to start from (sph/presets.py; paper = Table 3); other options win over the preset's"""
 
 
 @dataclass
@@ -195,8 +197,12 @@ class RunConfig:
 
     @classmethod
     def flat(cls, **options) -> "RunConfig":
-        """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused."""
-        return cls().replace(**options)
+        """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused.
+        ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them."""
+        from . import presets
+
+        name = options.pop("preset", "paper")
+        return cls().replace(**presets.options(name), preset=name).replace(**options)
 
     def replace(self, **options) -> "RunConfig":
         """A copy with flat-named options changed."""
@@ -220,6 +226,9 @@ class RunConfig:
         """Raise ValueError (one line, naming the option) for a value no run can use."""
         self.validate_two_phase()
         ph, nu, ga, tu, co = self.physics, self.numerics, self.gauges, self.tuning, self.control
+        from . import presets
+
+        presets.options(co.preset)
 
         def positive(name, v):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -325,7 +334,7 @@ class RunConfig:
         """The options that change the answer (everything but run control and progress), for restart
         fingerprints. Device tuning is included: it changes the order of the neighbour sums."""
         out = self.as_flat()
-        for k in ("end_time", "device", "check_every_s", "progress"):
+        for k in ("end_time", "device", "check_every_s", "progress", "preset"):   # a preset's effect is in its values
             out.pop(k)
         return out
 

@@ -1,0 +1,51 @@
+"""Named presets of SPH options (issue #14 item 4, sph/presets.py): what each sets, that explicit options win,
+one-line errors, and that the preset name is recorded but not part of the restart fingerprint."""
+
+import subprocess
+import sys
+
+import pytest
+
+from sph import presets
+from sph.cli import parse
+from sph.config import RunConfig
+
+
+def test_paper_preset_is_the_table_3_defaults():
+    assert presets.options("paper") == {}
+    assert RunConfig.flat(preset="paper") == RunConfig()
+    assert RunConfig().control.preset == "paper"
+
+
+@pytest.mark.parametrize("name", sorted(presets.PRESETS))
+def test_each_preset_sets_its_options_and_explicit_options_win(name):
+    cfg = RunConfig.flat(preset=name)
+    flat = cfg.as_flat()
+    assert flat["preset"] == name
+    for k, v in presets.options(name).items():
+        assert flat[k] == v
+    assert name in presets.EVIDENCE and presets.EVIDENCE[name]
+    # an explicit option wins over the preset's, from Python and from the command line
+    assert RunConfig.flat(preset=name, coefsound=33.0).physics.coefsound == 33.0
+    args = parse(["run", "p50-rest", "--preset", name, "--coefsound", "33"])
+    assert args.config.physics.coefsound == 33.0 and args.config.control.preset == name
+    args = parse(["run", "p50-rest", f"--preset={name}"])
+    assert args.config.as_flat() == cfg.as_flat()
+
+
+def test_fingerprint_ignores_the_name_of_a_preset():
+    a = RunConfig.flat(preset="paper", coefsound=20.0)
+    b = RunConfig.flat(coefsound=20.0).replace(preset="paper")
+    assert a.fingerprint_fields() == b.fingerprint_fields()
+    assert "preset" not in a.fingerprint_fields()
+
+
+def test_unknown_preset_is_one_line_and_exit_2():
+    with pytest.raises(ValueError, match="unknown preset 'bogus'"):
+        RunConfig.flat(preset="bogus")
+    r = subprocess.run([sys.executable, "-m", "sph", "run", "p50-rest", "--preset", "bogus"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines() == [f"sph: error: unknown preset 'bogus' (use {', '.join(repr(p) for p in presets.PRESETS)})"]
+    with pytest.raises(ValueError, match="unknown preset"):
+        RunConfig().replace(preset="bogus").validate()
