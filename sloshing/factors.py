@@ -9,7 +9,10 @@ runs' specs only (nothing typed in):
 * ``mean_peak_rel_error``: (candidate - reference) / |reference| of the mean peak (Trimulyono et al. 2019,
   doi:10.3390/jmse7080247, Sec. 5.1: mean of nine cycle maxima), and ``d_mean_peak_rel_error``, the
   change from the base's, in the same units (a fraction of the reference's mean peak): a positive
-  change on a negative base error closes part of the gap, ``gap_closed`` = that part (1: all of it);
+  change on a negative base error closes part of the gap, ``gap_closed`` = that part (1: all of it; large
+  and meaningless where the base's own error is small);
+* ``mean_error_pa``: candidate minus reference mean pressure (the paper's other metric; at a gauge that is
+  dry part of the time it is set by how long it is wet), and ``d_mean_error_pa``;
 * ``lag_s`` (positive: late; ``sloshing.metrics.lag``) and ``d_lag_s``; the same for the wave probes'
   elevation lag where both files have one (``elevation_lag_<W>_s``);
 * ``wet_fraction`` (share of the window the gauge is under water by its total pressure,
@@ -111,6 +114,7 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
             "resolution_m": float(r["resolution_m"]),
             "mean_peak_pa": float(r["mean_peak_pa"]), "reference_mean_peak_pa": ref_peak,
             "mean_peak_rel_error": err,
+            "mean_pa": float(r["mean_pa"]), "mean_error_pa": float(r["mean_pa"]) - float(ref["mean_pa"]),
             "lag_s": float(r.get("lag_s", np.nan)),
             "wet_fraction": float(r.get("wet_fraction", np.nan)),
             "reference_wet_fraction": float(ref.get("wet_fraction", np.nan)),
@@ -128,6 +132,7 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
     with np.errstate(divide="ignore", invalid="ignore"):
         out["gap_closed"] = (-out["d_mean_peak_rel_error"] / b0["mean_peak_rel_error"]
                              if b0["mean_peak_rel_error"] != 0 else np.nan)
+    out["d_mean_error_pa"] = out["mean_error_pa"] - b0["mean_error_pa"]
     out["d_lag_s"] = out["lag_s"] - b0["lag_s"]
     out["d_wet_fraction"] = out["wet_fraction"] - b0["wet_fraction"]
     for c in wave_cols:

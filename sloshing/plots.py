@@ -292,14 +292,15 @@ def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 3.5e8, 
 
 def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     """One factor at a time (:func:`sloshing.factors.table`): per run, a bar of its mean-peak error
-    (% of the reference), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
+    (% of the reference), its mean error (Pa), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
     line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
     Labels: what each run changes from the base, and its cost relative to the base's wall time."""
     t = table.reset_index(drop=True)
     labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["cost_ratio"])]
     y = np.arange(len(t))[::-1]
-    fig, axes = plt.subplots(1, 3, figsize=(12, 0.42 * len(t) + 1.6), sharey=True)
+    fig, axes = plt.subplots(1, 4, figsize=(15, 0.42 * len(t) + 1.6), sharey=True)
     panels = [("mean_peak_rel_error", 100.0, "mean-peak error (% of reference)"),
+              ("mean_error_pa", 1.0, "mean error (Pa)"),
               ("lag_s", 1e3, "lag (ms, + = late)"),
               ("wet_fraction", 100.0, "wet fraction (% of window)")]
     for ax, (col, scale, title) in zip(axes, panels):
