@@ -18,7 +18,9 @@ runs' specs only (nothing typed in):
 * ``wet_fraction`` (share of the window the gauge is under water by its total pressure,
   ``sloshing.metrics.wet_fraction``) and ``d_wet_fraction``, beside the reference's own
   (``reference_wet_fraction``, and ``reference_alpha_wet_fraction`` by the VOF fraction where present);
-* ``rmse_pa``, ``lag_corrected_rmse_pa`` and ``wall_time_s`` with ``cost_ratio`` = wall time / base's.
+* ``rmse_pa``, ``lag_corrected_rmse_pa`` and ``wall_time_s`` with ``cost_ratio`` = wall time / base's, and
+  the load-independent work, ``particle_steps`` = steps x particles (elements), with ``work_ratio`` = that /
+  base's (wall times on a shared CPU move with the load; the work does not).
 
 The effects are measured at the base's operating point: they add up only where the factors do not
 interact, which this table does not test (a factorial design would).
@@ -122,6 +124,7 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
             "rmse_pa": float(r["rmse_pa"]),
             "lag_corrected_rmse_pa": float(r.get("lag_corrected_rmse_pa", np.nan)),
             "wall_time_s": float(r["wall_time_s"]), "device": r["device"],
+            "particle_steps": float(r["n_steps"]) * float(r["n_elements"]),
         }
         for c in wave_cols:
             row[c] = float(r[c])
@@ -138,4 +141,5 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
     for c in wave_cols:
         out["d_" + c] = out[c] - b0[c]
     out["cost_ratio"] = out["wall_time_s"] / b0["wall_time_s"]
+    out["work_ratio"] = out["particle_steps"] / b0["particle_steps"]
     return out

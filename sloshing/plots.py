@@ -294,9 +294,10 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     """One factor at a time (:func:`sloshing.factors.table`): per run, a bar of its mean-peak error
     (% of the reference), its mean error (Pa), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
     line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
-    Labels: what each run changes from the base, and its cost relative to the base's wall time."""
+    Labels: what each run changes from the base, and its work (particle-steps) relative to the base's."""
     t = table.reset_index(drop=True)
-    labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["cost_ratio"])]
+    work = t["work_ratio"] if "work_ratio" in t else t["cost_ratio"]
+    labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], work)]
     y = np.arange(len(t))[::-1]
     fig, axes = plt.subplots(1, 4, figsize=(15, 0.42 * len(t) + 1.6), sharey=True)
     panels = [("mean_peak_rel_error", 100.0, "mean-peak error (% of reference)"),
@@ -323,6 +324,6 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     axes[0].set_yticks(y, labels, fontsize=7)
     g = t["probe"].iloc[0]
     fig.suptitle(f"{t['comparison'].iloc[0]}: one change at a time from the base at {g} (green: closer to the "
-                 "reference than the base, red: further; ×: wall time / base's)", fontsize=9)
+                 "reference than the base, red: further; ×: particle-steps / base's)", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)

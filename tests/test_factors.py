@@ -112,6 +112,8 @@ def test_factor_table_known_answers(tmp_path):
     assert t.loc["fine", "d_lag_s"] == pytest.approx(-0.02, abs=1e-3)
     assert t.loc["cs40", "d_lag_s"] == pytest.approx(0.01, abs=1e-3)
     assert t.loc["fine", "cost_ratio"] == pytest.approx(2.5)
+    # work: 100 steps each (the synthetic files), elements round(0.036 / h^2): 1440 at 5 mm, 2250 at 4 mm
+    assert t.loc["fine", "work_ratio"] == pytest.approx(2250 / 1440)
     assert t.loc["fine", "mean_error_pa"] == pytest.approx(0.0, abs=0.5)   # sines about 0 over ~9.7 cycles
     assert t.loc["base", "reference_mean_peak_pa"] == pytest.approx(100.0, rel=2e-3)
     plots.factor_effects(t.reset_index(), tmp_path / "f.png")

@@ -105,21 +105,21 @@ campaigns:
       of-3mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
       sph-base:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
       sph-dp4mm:     {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
-      sph-dp3.2mm:   {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0032, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
-      sph-cs40:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 40}}
       sph-cs60:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 60}}
       sph-alpha0.01: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01}}
       sph-mdbc:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, boundary: mdbc}}
       sph-fourtakas: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, density_diffusion: fourtakas}}
       sph-offset1.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 1.0}}
       sph-offset2.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 2.0}}
+      # two of the changes together (the candidate for a preset: less artificial viscosity, Fourtakas' delta-SPH)
+      sph-a0.01-fourtakas: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       # the air phase alone: the cheap Riemann model with the base's coefh 1.2 and coefsound 20 (not Table 6's
       # 0.95 / 65), so that only the air differs from sph-base
       sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null}}
     comparisons:
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
-         candidates: [of-6mm, of-4mm, sph-base, sph-dp4mm, sph-dp3.2mm, sph-cs40, sph-cs60, sph-alpha0.01,
-                      sph-mdbc, sph-fourtakas, sph-offset1.0h, sph-offset2.0h, sph-air]}
+         candidates: [of-6mm, of-4mm, sph-base, sph-dp4mm, sph-cs60, sph-alpha0.01,
+                      sph-mdbc, sph-fourtakas, sph-offset1.0h, sph-offset2.0h, sph-air, sph-a0.01-fourtakas]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
