@@ -306,10 +306,12 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
               ("wet_fraction", 100.0, "wet fraction (% of window)")]
     for ax, (col, scale, title) in zip(axes, panels):
         v = t[col].to_numpy(float) * scale
-        colours = ["0.45" if i == 0 else ("C2" if abs(v[i]) < abs(v[0]) else "C3") for i in range(len(t))]
+        ref = t["reference_wet_fraction"].iloc[0] * scale if col == "wet_fraction" else 0.0
+        off = np.abs(v - ref)
+        # grey: the base, and runs as close as the base (within 1e-9); green: closer; red: further
+        colours = ["0.45" if i == 0 or abs(off[i] - off[0]) <= 1e-9 * max(1.0, off[0]) else
+                   ("C2" if off[i] < off[0] else "C3") for i in range(len(t))]
         if col == "wet_fraction":
-            ref = t["reference_wet_fraction"].iloc[0] * scale
-            colours = ["0.45" if i == 0 else ("C2" if abs(v[i] - ref) < abs(v[0] - ref) else "C3") for i in range(len(t))]
             ax.axvline(ref, color="k", lw=1.2, label="reference (pressure)")
             ra = t["reference_alpha_wet_fraction"].iloc[0] * scale
             if np.isfinite(ra):
