@@ -2,18 +2,29 @@
 
 ``paper`` is the reproduction default: the RunConfig defaults, i.e. Trimulyono et al. (2019),
 doi:10.3390/jmse7080247, Table 3. The other presets change a few options from it, each chosen from a
-measured speed-against-error study and documented with it (``EVIDENCE``). Explicit options always
+measured speed-against-error study and documented with it (``EVIDENCE``): ``fast`` from the ``gap``
+campaign (one factor at a time at dp 5 mm). ``accurate`` does not exist yet (below). Explicit options always
 win over a preset's (``RunConfig.flat(preset="fast", coefsound=40)`` runs coefsound 40).
 """
 from __future__ import annotations
 
 PRESETS: dict[str, dict] = {
     "paper": {},
+    # c0 = 20 sqrt(g d) instead of 60: 1/2.9 of the particle-steps, and closer to interFoam at dp 5 mm
+    "fast": {"coefsound": 20.0},
 }
 
 EVIDENCE: dict[str, str] = {
     "paper": "Trimulyono et al. 2019 Table 3 (the RunConfig defaults)",
+    "fast": ("campaign gap (docs/results/gap/factors_p25-sway.csv; p25 sway, 2D, dp 5 mm, P1 over 10.5-18 s against "
+             "interFoam 3 mm): coefsound 20 against the paper's 60 at 0.34 x the particle-steps: mean peak -3.9 % "
+             "against -57.1 % of the reference's, lag 64 against 140 ms, RMSE 127 against 131 Pa. Its cost: the "
+             "softer equation of state rings +5.0 % off the linear natural frequency in free decay at dp 4 mm "
+             "(+0.47 ... +0.66 % at 60, tests/test_sph_sway.py), and a larger density variation (Mach 0.07 at 1 m/s)"),
 }
+# No "accurate" preset yet: of the single changes measured at dp 5 mm none is closer on mean peak, mean and lag at
+# once (alpha 0.01: lag 24 ms, mean peak +13.6 %; Fourtakas delta-SPH: wet fraction 0.68 against the reference's
+# 0.46, lag 120 ms); the two together (campaign gap, sph-a0.01-fourtakas) are configured but not run.
 
 
 def options(name: str) -> dict:
