@@ -249,6 +249,16 @@ def data_window(spans: dict, t_start, t_end, *, clip: bool = False) -> tuple[flo
 # ----------------------------------------------------------------------------
 
 
+def _windowed(x, t, t_start, t_end, what):
+    """``x[..., i]`` and ``t[i]`` for the samples of the closed window (at least 2; ``what`` names it in errors)."""
+    x = np.asarray(x, dtype=float)
+    t = _check_time(t)
+    if x.shape[-1] != t.size:
+        raise ValueError(f"last axis of x has {x.shape[-1]} samples, time has {t.size}")
+    s = _closed_window(t, t_start, t_end, 2, what)
+    return x[..., s], t[s]
+
+
 def _mean_np(x, t, t_start=None, t_end=None, how="samples"):
     """Mean of ``x[..., i]`` over samples with ``t_start <= t[i] <= t_end``.
 
@@ -257,12 +267,7 @@ def _mean_np(x, t, t_start=None, t_end=None, how="samples"):
     window (differs from the former only for non-uniform sampling).
     NaN inside the window -> NaN.
     """
-    x = np.asarray(x, dtype=float)
-    t = _check_time(t)
-    if x.shape[-1] != t.size:
-        raise ValueError(f"last axis of x has {x.shape[-1]} samples, time has {t.size}")
-    s = _closed_window(t, t_start, t_end, 2, "mean window")
-    xw, tw = x[..., s], t[s]
+    xw, tw = _windowed(x, t, t_start, t_end, "mean window")
     if how == "samples":
         return xw.mean(axis=-1)
     if how == "time":
@@ -276,12 +281,7 @@ def _wet_fraction_np(x, t, threshold, t_start=None, t_end=None):
     Sample-and-hold weights make the share independent of the sampling (uniform for SPH,
     one sample per solver step for interFoam). NaN inside the window -> NaN.
     """
-    x = np.asarray(x, dtype=float)
-    t = _check_time(t)
-    if x.shape[-1] != t.size:
-        raise ValueError(f"last axis of x has {x.shape[-1]} samples, time has {t.size}")
-    s = _closed_window(t, t_start, t_end, 2, "wet-fraction window")
-    xw, tw = x[..., s], t[s]
+    xw, tw = _windowed(x, t, t_start, t_end, "wet-fraction window")
     w = np.diff(tw)
     wet = (xw[..., :-1] >= threshold).astype(float)
     out = (wet * w).sum(axis=-1) / w.sum()

@@ -38,19 +38,19 @@ campaigns:
       p25-sway-of-6mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006}
       p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
-      # roll: the C-grid block layout (openfoam_cases/TIMINGS.md, Run D): the default rows layout diverged
-      # at 4 mm after 10-12 s, the C-grid ran the 35 s p25 roll at 4 mm; 2 mm not run yet
-      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002, options: {mesh_layout: cgrid}}
+      # roll: the default hybrid layout (openfoam_cases/TIMINGS.md, Run H): p25 and p50 roll ran 35 s at 4 mm
+      # (rows diverged at 10-12 s, cgrid crawled on p50); 3 mm p25 reached 13.5 s (stopped for time); 2 mm not run yet
+      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002}
       p50-sway-of-2mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.002}
-      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002, options: {mesh_layout: cgrid}}
+      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002}
       # mesh series of the 2 mm references (GCI error bars): 4/3/2 mm, r = 1.33 and 1.5 (Celik: r > 1.3);
-      # same layout as the reference. Not run yet at 35 s (issue #13 item 1: 2-4 mm must survive)
-      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003, options: {mesh_layout: cgrid}}
-      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {mesh_layout: cgrid}}
+      # same layout as the reference (the default). Not run yet at 35 s at 2-3 mm (issue #13 item 1)
+      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
       p50-sway-of-3mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.003}
       p50-sway-of-4mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.004}
-      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003, options: {mesh_layout: cgrid}}
-      p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004, options: {mesh_layout: cgrid}}
+      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
       # 3D interFoam (issue #13 item 2), a cluster job (slurm profile: 16 ranks, 24 h). 3 mm is the finest a 16-rank
       # node runs in <= 12 h by openfoam_cases/TIMINGS.md Run E: 67 wall-s per simulated s at 8 mm on one core, cost
       # ~ cell^-5.4 between 10 and 8 mm, so 3 mm is ~ 67 (8/3)^5.4 x 35 s = 4.9e5 core-s, ~ 12 h at 16 ranks at 70 %
@@ -133,13 +133,11 @@ campaigns:
     # so the report (the stability table) stands whatever diverged
     on_divergence: record
     runs:
-      # interFoam 4 mm, C-grid: the default rows layout diverged at 4 mm after 10-12 s; the C-grid ran the
-      # p25 roll 35 s at 4 mm (openfoam_cases/TIMINGS.md, Run D); 6 mm puts 9 cells across the 25 % layer.
-      # p50 roll, measured 2026-12-18 (1 core, load ~2.5, stopped by a 560 s timeout): t = 7.0 s after 555 s
-      # wall; 16,156 steps in 6.5-7.0 s against ~350 per 0.5 s before (deltaT down to 1.4e-7 s, then back
-      # to 1.5e-4 s): above the watchdog's 1e-8 s floor, so it crawls rather than stops
-      p25-roll-of-4mm:     {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {mesh_layout: cgrid}}
-      p50-roll-of-4mm:     {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004, options: {mesh_layout: cgrid}}
+      # interFoam 4 mm, default hybrid layout (openfoam_cases/TIMINGS.md, Run H): 35 s passed for both rolls
+      # (p25: 49,906 steps, 1126 s wall; p50: 65,819 steps, 1822 s, one shared core); the C-grid's p50 crawl
+      # (deltaT 1.4e-7 s at 6.5-7.0 s) and the rows layout's divergence at 10-12 s are in Runs C/D and the watchdog test
+      p25-roll-of-4mm:     {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
+      p50-roll-of-4mm:     {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
       # SPH dp 5 mm (~10 particles over the 52.5 mm layer): where the mDBC p25 roll was seen to abort
       # over one stray particle (issue #13 item 4)
       p25-roll-sph-5mm-dbc:  {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005}
