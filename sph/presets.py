@@ -3,8 +3,8 @@
 ``paper`` is the reproduction default: the RunConfig defaults, i.e. Trimulyono et al. (2019),
 doi:10.3390/jmse7080247, Table 3. The other presets change a few options from it, each chosen from a
 measured speed-against-error study and documented with it (``EVIDENCE``): ``fast`` from the ``gap``
-campaign (one factor at a time at dp 5 mm). ``accurate`` does not exist yet (below). Explicit options always
-win over a preset's (``RunConfig.flat(preset="fast", coefsound=40)`` runs coefsound 40).
+campaign (one factor at a time at dp 5 mm), ``accurate`` from the same campaign's run with two
+changes. Explicit options always win over a preset's (``RunConfig.flat(preset="fast", coefsound=40)`` runs coefsound 40).
 """
 from __future__ import annotations
 
@@ -12,6 +12,8 @@ PRESETS: dict[str, dict] = {
     "paper": {},
     # c0 = 20 sqrt(g d) instead of 60: 1/2.9 of the particle-steps, and closer to interFoam at dp 5 mm
     "fast": {"coefsound": 20.0},
+    # fast, with a seventh of the Monaghan alpha (0.07 -> 0.01) and Fourtakas' delta-SPH: closer on all but the mean peak
+    "accurate": {"coefsound": 20.0, "visc_alpha": 0.01, "density_diffusion": "fourtakas"},
 }
 
 EVIDENCE: dict[str, str] = {
@@ -21,10 +23,12 @@ EVIDENCE: dict[str, str] = {
              "against -57.1 % of the reference's, lag 64 against 140 ms, RMSE 127 against 131 Pa. Its cost: the "
              "softer equation of state rings +5.0 % off the linear natural frequency in free decay at dp 4 mm "
              "(+0.47 ... +0.66 % at 60, tests/test_sph_sway.py), and a larger density variation (Mach 0.07 at 1 m/s)"),
+    "accurate": ("campaign gap, run sph-a0.01-fourtakas against sph-base (= fast), same work: RMSE 104 against 127 Pa, "
+                 "lag-corrected RMSE 87 against 113 Pa, lag 50 against 64 ms, wet fraction 0.60 against 1.00 (the "
+                 "reference 0.46), mean error -36 against +75 Pa; mean peak +8.0 % against -3.9 %. Not measured: its "
+                 "stability in the violent rolls (less artificial viscosity), and either change at the paper's "
+                 "coefsound 60"),
 }
-# No "accurate" preset yet: of the single changes measured at dp 5 mm none is closer on mean peak, mean and lag at
-# once (alpha 0.01: lag 24 ms, mean peak +13.6 %; Fourtakas delta-SPH: wet fraction 0.68 against the reference's
-# 0.46, lag 120 ms); the two together (campaign gap, sph-a0.01-fourtakas) are configured but not run.
 
 
 def options(name: str) -> dict:
