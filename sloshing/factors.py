@@ -75,7 +75,7 @@ def change_label(base: dict, spec: dict) -> str:
     return ", ".join(parts) if parts else "(base)"
 
 
-def check_base(name: str, comparison: dict, runs: dict) -> None:
+def check_base(name: str, comparison: dict) -> None:
     """A comparison's ``base`` must be one of its candidates. ``ValueError`` in one line."""
     b = comparison.get("base")
     if b is None:
@@ -101,7 +101,6 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
         raise ValueError(f"comparison {comparison['name']!r} has no base run")
     m = metrics[metrics["comparison"] == comparison["name"]] if "comparison" in metrics else metrics
     ref = _one(m, comparison["reference"], probe)
-    b = _one(m, base, probe)
     engine = runs[base]["solver"]
     names = [base] + [c for c in comparison["candidates"] if c != base and runs[c]["solver"] == engine]
     wave_cols = sorted(c for c in m.columns if c.startswith("elevation_lag_") and c.endswith("_s"))

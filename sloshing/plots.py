@@ -296,8 +296,7 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
     Labels: what each run changes from the base, and its work (particle-steps) relative to the base's."""
     t = table.reset_index(drop=True)
-    work = t["work_ratio"] if "work_ratio" in t else t["cost_ratio"]
-    labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], work)]
+    labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["work_ratio"])]
     y = np.arange(len(t))[::-1]
     fig, axes = plt.subplots(1, 4, figsize=(15, 0.42 * len(t) + 1.6), sharey=True)
     panels = [("mean_peak_rel_error", 100.0, "mean-peak error (% of reference)"),

@@ -41,7 +41,7 @@ def _check_campaigns():
             for r in [comp["reference"], *comp["candidates"]]:
                 if r not in camp["runs"]:
                     raise ValueError(f"config: campaign {cname}: comparison {comp['name']} names unknown run {r!r}")
-            check_base(cname, comp, camp["runs"])
+            check_base(cname, comp)
         check_mesh_series(cname, camp)
         check_sph_batches(cname, camp)
 

@@ -11,6 +11,7 @@ rule report:
         campaign=lambda wc: CAMPAIGNS[wc.campaign],
         name=lambda wc: wc.campaign,
         series=lambda wc: list(mesh_series(CAMPAIGNS[wc.campaign])),
+        factors=lambda wc: factor_comparisons(wc.campaign),
     log:
         "results/{campaign}/logs/report.log",
     localrule: True

@@ -12,10 +12,9 @@ def main():
               for n, t, g, f in zip(p.series, i.convergence, i.gci, i.convergence_png, strict=True)]
     keys = set(i.keys())
     stability = list(i.stability) if "stability" in keys else []
-    # report_inputs lists the factor tables and figures in the order of the comparisons that have a base
-    with_base = [c["name"] for c in p.campaign["comparisons"] if c.get("base")]
+    # report_inputs lists the factor tables and figures in the order of params.factors (common.smk factor_comparisons)
     factors = [{"comparison": n, "table": t, "figure": f}
-               for n, t, f in zip(with_base, i.factors, i.factors_png, strict=True)]
+               for n, t, f in zip(p.factors, i.factors, i.factors_png, strict=True)]
     report.build(p.name, p.campaign, list(i.metrics), list(i.figures), list(i.sections),
                  i.speed if "speed" in keys else None, i.speed_png if "speed_png" in keys else None,
                  series, list(i.probes), snakemake.output.html,  # noqa: F821
