@@ -33,24 +33,27 @@ campaigns:
   paper:
     description: "The paper's runs (Trimulyono et al. 2019): 30 s of motion after 5 s settling; SPH on a GPU."
     runs:
-      # p25-sway at 2 mm is off: its 35 s run diverged at t = 23.6 s (time-step collapse, 5920 s wall,
-      # 2026-12-15); 3 mm and 4 mm ran the full 35 s, so 3 mm is the sway reference until 2 mm runs
+      # interFoam, default hybrid layout (openfoam_cases/TIMINGS.md, Run H). The references are 3 mm with a
+      # 6/4/3 mm series each (r = 1.5 and 1.33; Celik et al. 2008 ask r > 1.3) for their GCI error bar: a 35 s
+      # run at 3 mm costs 0.5-1.2 core-h on the 2-core box, at 2 mm ~8x that. The 2 mm runs stay as candidates, a
+      # check of that bar (inside it or not) where a cluster runs them; none has run 35 s on the hybrid mesh yet
+      # (on the older rows layout the p25 sway at 2 mm collapsed at t = 23.6 s, 2026-12-15)
       p25-sway-of-6mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006}
-      p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
-      # roll: the default hybrid layout (openfoam_cases/TIMINGS.md, Run H): p25 and p50 roll ran 35 s at 4 mm
-      # (rows diverged at 10-12 s, cgrid crawled on p50); 3 mm p25 reached 13.5 s (stopped for time); 2 mm not run yet
-      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002}
-      p50-sway-of-2mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.002}
-      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002}
-      # mesh series of the 2 mm references (GCI error bars): 4/3/2 mm, r = 1.33 and 1.5 (Celik: r > 1.3);
-      # same layout as the reference (the default). Not run yet at 35 s at 2-3 mm (issue #13 item 1)
-      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
+      p25-sway-of-2mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002}
+      p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006}
       p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
-      p50-sway-of-3mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.003}
+      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002}
+      p50-sway-of-6mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.006}
       p50-sway-of-4mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.004}
-      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p50-sway-of-3mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.003}
+      p50-sway-of-2mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.002}
+      p50-roll-of-6mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.006}
       p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
+      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003}
+      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002}
       # 3D interFoam (issue #13 item 2), a cluster job (slurm profile: 16 ranks, 24 h). 3 mm is the finest a 16-rank
       # node runs in <= 12 h by openfoam_cases/TIMINGS.md Run E: 67 wall-s per simulated s at 8 mm on one core, cost
       # ~ cell^-5.4 between 10 and 8 mm, so 3 mm is ~ 67 (8/3)^5.4 x 35 s = 4.9e5 core-s, ~ 12 h at 16 ranks at 70 %
@@ -77,17 +80,19 @@ campaigns:
       p25-sway-sph2d-0.8mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
-         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph3d-1.6mm]}
-      - {name: p25-roll, reference: p25-roll-of-2mm, window_s: [15.0, 35.0],
-         candidates: [p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]}
-      - {name: p50-sway, reference: p50-sway-of-2mm, window_s: [15.0, 35.0], candidates: [p50-sway-sph2d-0.8mm]}
-      - {name: p50-roll, reference: p50-roll-of-2mm, window_s: [15.0, 35.0], candidates: [p50-roll-sph2d-0.8mm]}
-    # one series per reference, its finest run the reference; p25 sway 6/4/3 mm (r = 1.5, 1.33) since 2 mm diverged
+         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-2mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph3d-1.6mm]}
+      - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]}
+      - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-2mm, p50-sway-sph2d-0.8mm]}
+      - {name: p50-roll, reference: p50-roll-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p50-roll-of-6mm, p50-roll-of-4mm, p50-roll-of-2mm, p50-roll-sph2d-0.8mm]}
+    # one series per reference, its finest run the reference: 6/4/3 mm (r = 1.5, 1.33)
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
-      p25-roll: [p25-roll-of-4mm, p25-roll-of-3mm, p25-roll-of-2mm]
-      p50-sway: [p50-sway-of-4mm, p50-sway-of-3mm, p50-sway-of-2mm]
-      p50-roll: [p50-roll-of-4mm, p50-roll-of-3mm, p50-roll-of-2mm]
+      p25-roll: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-3mm]
+      p50-sway: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-3mm]
+      p50-roll: [p50-roll-of-6mm, p50-roll-of-4mm, p50-roll-of-3mm]
     # SPH runs made in one solver call on one GPU per batch (solvers.smk); one dim per batch
     sph_batches:
       gpu-2d-coarse: [p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm,
