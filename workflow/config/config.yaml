@@ -125,13 +125,14 @@ campaigns:
       sph-a0.01-fourtakas: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       # the air phase alone: the cheap Riemann model with the base's coefh 1.2 and coefsound 20 (not Table 6's
       # 0.95 / 65), so that only the air differs from sph-base
-      # sph-air: stopped at t = 10.49 s on 2026-12-18: an air particle entered the water body (air_isolated abort, the default); entrained air is physical in this sway, so the next run counts it (air_isolated: count, as tests/test_sph_two_phase.py does for the roll):
-      # sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
+      # (a first run stopped at t = 10.49 s on 2026-12-18: an air particle entered the water body under the
+      # air_isolated abort, then the default; entrained air is physical in this sway, so this run counts it)
+      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
     comparisons:
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-cs60, sph-alpha0.01, sph-fourtakas, sph-offset1.0h, sph-offset2.0h,
-                      sph-a0.01-fourtakas]}
-      # to add once run: sph-dp4mm, sph-mdbc, sph-air (commented out above)
+                      sph-a0.01-fourtakas, sph-air]}
+      # to add once run: sph-dp4mm, sph-mdbc (commented out above)
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
