@@ -5,7 +5,7 @@ import sys
 
 from .config import RunConfig
 from .geometry import InputError, case_from_scene
-from .solver import Solver, __version__
+from .solver import Solver, __version__, air_isolated_policy
 
 
 def load_scene(scene):
@@ -46,6 +46,7 @@ def to_dataset(solver: Solver, complete: bool = True):
         extra.update(two_phase_model=solver.two_phase_model, n_water=solver.n_water, n_air=solver.n_air,
                      background_pressure_pa=solver.materials[1].background_pa,
                      sound_speed_air_m_s=solver.materials[1].c0_m_s,
+                     air_isolated_policy=air_isolated_policy(c, solver.case),
                      air_isolated_events=solver.air_isolated_count())
     extra["set_aside_particles"] = solver.set_aside_count()     # stray fluid particles (sph/integrator.py)
     if extra["set_aside_particles"]:

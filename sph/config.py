@@ -162,8 +162,11 @@ class TwoPhase:
     """L of eq. 13 [m] (None: the still-water depth)"""
     rho_band_air: float | None = None
     """stop when an air density leaves [(1 - band), (1 + band)] rho0_air [-] (None: 0.2 mokos, 0.5 riemann)"""
-    air_isolated: Literal["abort", "count", "off"] = "abort"
-    """an air particle inside the water body (water fraction of its kernel > air_isolated_phi): stop, count, ignore"""
+    air_isolated: Literal["auto", "abort", "count", "off"] = "auto"
+    """an air particle inside the water body (water fraction of its kernel > air_isolated_phi): stop, count, ignore;
+    'auto': stop in a tank at rest (no motion: an isolated air particle there is a defect), count in a moving tank
+    (entrainment is physical: T19 Fig. 18; the gap campaign's dp 5 mm p25 sway entrained air at 10.49 s). The count
+    goes into the probe file (air_isolated_events)"""
     air_isolated_phi: float = 0.98
     """water fraction sum_water W V / sum_fluid W V above which an air particle is isolated in the water [-]"""
 
@@ -323,8 +326,8 @@ class RunConfig:
             raise ValueError(f"rho_band_air must be in (0, 1), got {tp.rho_band_air!r}")
         if tp.air_wall_pressure not in (None, "air", "wall"):
             raise ValueError(f"air_wall_pressure must be 'air' or 'wall', got {tp.air_wall_pressure!r}")
-        if tp.air_isolated not in ("abort", "count", "off"):
-            raise ValueError(f"air_isolated must be 'abort', 'count' or 'off', got {tp.air_isolated!r}")
+        if tp.air_isolated not in ("auto", "abort", "count", "off"):
+            raise ValueError(f"air_isolated must be 'auto', 'abort', 'count' or 'off', got {tp.air_isolated!r}")
         if not (math.isfinite(tp.air_isolated_phi) and 0 < tp.air_isolated_phi <= 1):
             raise ValueError(f"air_isolated_phi must be in (0, 1], got {tp.air_isolated_phi!r}")
         if tp.phases == 2 and self.physics.boundary != "dbc":

@@ -289,7 +289,18 @@ def make_params(case: Case, cfg: RunConfig, h: float, c0: float, lp: ListPolicy,
     return prm
 
 
-def two_phase_params(prm: Params, cfg: RunConfig, cohesion: float, c_max: float, h: float) -> Params:
+def air_isolated_policy(cfg: RunConfig, case: Case) -> str:
+    """The isolated-air guard's mode: the configured one, or for 'auto' abort in a tank at rest, count in a moving
+    one (sph/config.py TwoPhase.air_isolated)."""
+    mode = cfg.two_phase.air_isolated
+    if mode != "auto":
+        return mode
+    ms = case.motion
+    moving = ms is not None and any(np.any(np.asarray(a) != 0.0) for a in (ms.x_m, ms.z_m, ms.theta_rad))
+    return "count" if moving else "abort"
+
+
+def two_phase_params(prm: Params, cfg: RunConfig, case: Case, cohesion: float, c_max: float, h: float) -> Params:
     """Params of a phases = 2 run (sph/schemes/twophase.py): model switch, cohesion, isolated-air guard, the air's
     density band, and the collapse floor on the fastest phase's acoustic dt."""
     tp, nu = cfg.two_phase, cfg.numerics
@@ -297,7 +308,7 @@ def two_phase_params(prm: Params, cfg: RunConfig, cohesion: float, c_max: float,
     prm.two_phase = 1 if tp.two_phase == "mokos" else 2
     prm.air_cohesion = cohesion
     prm.air_phi_max = tp.air_isolated_phi
-    prm.air_isolated_mode = {"off": 0, "count": 1, "abort": 2}[tp.air_isolated]
+    prm.air_isolated_mode = {"off": 0, "count": 1, "abort": 2}[air_isolated_policy(cfg, case)]
     band = tp.rho_band_air if tp.rho_band_air is not None else (0.2 if tp.two_phase == "mokos" else 0.5)
     prm.rho_lo_air = band
     prm.rho_hi_air = band
@@ -391,7 +402,7 @@ class Solver:
         planes = inward_planes(np.asarray(case.polygon, dtype=float))
         prm = make_params(case, config, h, self.c0, lp, self.end_time, self.n_samples, len(planes), nf)
         if self.phases == 2:
-            prm = two_phase_params(prm, config, cohesion, c_max, h)
+            prm = two_phase_params(prm, config, case, cohesion, c_max, h)
         self.model = Model(params=prm, materials=material_table(self.materials, config.dp, config.dim, dev),
                            motion=device_motion(case, self.end_time, dev),
                            planes=wp.array(planes.astype(np.float32), dtype=wp.vec3, device=dev),

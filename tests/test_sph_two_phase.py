@@ -521,3 +521,18 @@ def test_two_phase_cpu_and_cuda_agree(model):
         sel = Pc["mat"] == m
         np.testing.assert_allclose(Pg["rho"][sel], Pc["rho"][sel], atol=1e-5 * rho0 * 10)
     np.testing.assert_allclose(Pg["vel"], Pc["vel"], atol=1e-3)
+
+
+def test_isolated_air_policy_follows_the_motion():
+    """air_isolated 'auto' (the default): abort in a tank at rest, count in a moving tank (sph/config.py); the
+    policy the run used is in the probe file beside the count (the sway's motion starts after its 5 s settle, so
+    the run spans 6 s). An explicit mode wins."""
+    cases = [("p50-rest", {}, "abort", 2), ("p25-sway-1.08hz-6.52mm", {}, "count", 1),
+             ("p25-sway-1.08hz-6.52mm", dict(air_isolated="abort"), "abort", 2),
+             ("p50-rest", dict(air_isolated="off"), "off", 0)]
+    for name, extra, policy, mode in cases:
+        cfg = sph.RunConfig.flat(dim=2, dp=0.01, device="cpu", progress=False, end_time=6.0, phases=2,
+                                 two_phase="riemann", **extra)
+        s = sph.make_solver(sloshing.scene.load(name), cfg)
+        assert s.model.params.air_isolated_mode == mode, (name, extra)
+        assert sph.to_dataset(s).attrs["air_isolated_policy"] == policy, (name, extra)
