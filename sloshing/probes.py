@@ -26,11 +26,22 @@ full). What a solver computes as f:
   0.5 crossing (alpha = 0.5 is the VOF interface's usual position).
 
 A calm tank reads 0 within the solver's resolution (a particle spacing, a cell height).
+
+Optional (contract version 4): free-surface snapshots at the scene's ``snapshots_s`` instants that
+the run reached (the paper's Figs. 8 and 11: the free surface coloured by phase). Dimensions
+``snapshot`` and ``point``; coordinate ``snapshot_time(snapshot)`` (s, the time the solver recorded,
+at or within one step or output chunk after the requested ``snapshot_request_s(snapshot)``);
+variables ``snapshot_x_m``, ``snapshot_z_m`` (tank frame, m) and ``snapshot_alpha`` (water fraction
+0..1) on (snapshot, point), NaN-padded; attribute ``snapshot_points``: ``particles`` (SPH: every
+fluid particle, alpha 1 for water and 0 for air) or ``cells`` (interFoam: cell centres and
+``alpha.water``), and ``snapshot_spacing_m`` (dp or cell size, for drawing). In 3D only the points
+within ``snapshot_spacing_m`` of the mid-plane y = 0 are stored (a side view, as the paper's photographs).
 """
 
 from __future__ import annotations
 
 import subprocess
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +52,7 @@ from sloshing import outputs
 from sloshing.scene import Scene
 
 __all__ = ["ProbeContractError", "REQUIRED_ATTRS", "make_dataset", "add_elevation", "has_elevation", "surface_z_m", "validate", "write", "open",
-           "is_complete", "git_commit"]
+           "is_complete", "git_commit", "Snapshot", "add_snapshots", "has_snapshots", "snapshots"]
 
 REQUIRED_ATTRS = (
     "solver",
@@ -57,7 +68,7 @@ REQUIRED_ATTRS = (
     "git_commit",
 )
 REQUIRED_COORDS = ("x", "y", "z")
-CONTRACT_VERSION = "3"  # 2: attribute ``complete``, coordinate ``calm_pressure``; 3: optional ``elevation_m``
+CONTRACT_VERSION = "4"  # 2: attribute ``complete``, coordinate ``calm_pressure``; 3: optional ``elevation_m``; 4: snapshot_*
 ELEVATION_DEFINITION = ("free-surface elevation above the calm level d along the tank-frame vertical line x = wave_x_m: "
                         "the highest point where the water fraction reaches 0.5, minus d; NaN where the line is dry or full")
 CALM_DEFINITION = ("hydrodynamic: total pressure minus the calm-tank pressure calm_pressure(probe): rho_w g (d - z) "
@@ -216,6 +227,71 @@ def add_elevation(ds: xr.Dataset, elevation: np.ndarray, scene: Scene, wave_prob
     return ds
 
 
+SNAPSHOT_POINTS = ("particles", "cells")
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """One free-surface snapshot (module docstring): tank-frame points (m) and their water fraction (0..1)."""
+
+    request_s: float
+    time_s: float
+    x_m: np.ndarray
+    z_m: np.ndarray
+    alpha: np.ndarray
+
+
+def add_snapshots(ds: xr.Dataset, shots: list[Snapshot], points: str, spacing_m: float) -> xr.Dataset:
+    """Put the snapshot_* variables (module docstring) into ``ds`` (in place; returned); nothing when ``shots`` is empty."""
+    if not shots:
+        return ds
+    if points not in SNAPSHOT_POINTS:
+        raise ProbeContractError(f"snapshot points must be one of {SNAPSHOT_POINTS}, got {points!r}")
+    if not (np.isfinite(spacing_m) and spacing_m > 0):
+        raise ProbeContractError(f"snapshot spacing must be a positive length in m, got {spacing_m!r}")
+    n = max(len(s.x_m) for s in shots)
+    grid = {k: np.full((len(shots), n), np.nan) for k in ("x", "z", "alpha")}
+    for i, s in enumerate(shots):
+        x, z, a = (np.asarray(v, dtype=np.float64).ravel() for v in (s.x_m, s.z_m, s.alpha))
+        if not (x.shape == z.shape == a.shape):
+            raise ProbeContractError(f"snapshot at {s.time_s} s: x, z and alpha differ in length ({len(x)}, {len(z)}, {len(a)})")
+        if not (np.isfinite(x).all() and np.isfinite(z).all() and np.isfinite(a).all()):
+            raise ProbeContractError(f"snapshot at {s.time_s} s holds non-finite values")
+        if a.size and (a.min() < -1e-6 or a.max() > 1 + 1e-6):
+            raise ProbeContractError(f"snapshot at {s.time_s} s: alpha outside 0..1 ({a.min():.3g} .. {a.max():.3g})")
+        grid["x"][i, : len(x)], grid["z"][i, : len(x)], grid["alpha"][i, : len(x)] = x, z, np.clip(a, 0.0, 1.0)
+    t = np.array([s.time_s for s in shots], dtype=np.float64)
+    if len(t) > 1 and not np.all(np.diff(t) > 0):
+        raise ProbeContractError("snapshot times are not strictly increasing")
+    ds.coords["snapshot_time"] = ("snapshot", t, {"units": "s", "long_name": "time of the snapshot"})
+    ds.coords["snapshot_request_s"] = ("snapshot", np.array([s.request_s for s in shots], dtype=np.float64),
+                                       {"units": "s", "long_name": "requested instant (scene snapshots_s)"})
+    ds["snapshot_x_m"] = (("snapshot", "point"), grid["x"], {"units": "m", "long_name": "point x, tank frame"})
+    ds["snapshot_z_m"] = (("snapshot", "point"), grid["z"], {"units": "m", "long_name": "point z, tank frame"})
+    ds["snapshot_alpha"] = (("snapshot", "point"), grid["alpha"], {"units": "1", "long_name": "water fraction"})
+    ds.attrs["snapshot_points"] = points
+    ds.attrs["snapshot_spacing_m"] = float(spacing_m)
+    return ds
+
+
+def has_snapshots(ds: xr.Dataset) -> bool:
+    """True when the dataset carries free-surface snapshots (contract version 4)."""
+    return "snapshot_alpha" in ds.data_vars
+
+
+def snapshots(ds: xr.Dataset) -> list[Snapshot]:
+    """The dataset's snapshots, padding removed ([] without any)."""
+    if not has_snapshots(ds):
+        return []
+    out = []
+    for i in range(ds.sizes["snapshot"]):
+        x = ds["snapshot_x_m"].values[i]
+        keep = np.isfinite(x)
+        out.append(Snapshot(float(ds["snapshot_request_s"].values[i]), float(ds["snapshot_time"].values[i]), x[keep],
+                            ds["snapshot_z_m"].values[i][keep], ds["snapshot_alpha"].values[i][keep]))
+    return out
+
+
 def validate(ds: xr.Dataset, where: str = "probe dataset") -> xr.Dataset:
     """Raise :class:`ProbeContractError` naming the first thing that breaks the contract."""
     missing = [a for a in REQUIRED_ATTRS if a not in ds.attrs]
@@ -254,6 +330,15 @@ def validate(ds: xr.Dataset, where: str = "probe dataset") -> xr.Dataset:
                 raise ProbeContractError(f"{where}: elevation_m without coordinate '{c}'")
         if ds["wave_x_m"].dims != ("wave_probe",):
             raise ProbeContractError(f"{where}: coordinate 'wave_x_m' must be along 'wave_probe'")
+    snap = [v for v in ("snapshot_x_m", "snapshot_z_m", "snapshot_alpha") if v in ds.data_vars]
+    if snap:
+        if len(snap) < 3 or "snapshot_time" not in ds.coords:
+            raise ProbeContractError(f"{where}: snapshots need snapshot_x_m, snapshot_z_m, snapshot_alpha and snapshot_time")
+        for v in snap:
+            if tuple(ds[v].dims) != ("snapshot", "point"):
+                raise ProbeContractError(f"{where}: {v} has dims {tuple(ds[v].dims)}, expected ('snapshot', 'point')")
+        if ds.attrs.get("snapshot_points") not in SNAPSHOT_POINTS:
+            raise ProbeContractError(f"{where}: attribute snapshot_points must be one of {SNAPSHOT_POINTS}")
     return ds
 
 

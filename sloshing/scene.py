@@ -137,6 +137,8 @@ class Scene:
     water: Fluid = WATER
     air: Fluid = AIR
     description: str = ""
+    snapshots_s: tuple[float, ...] = ()
+    """instants (s, settle included) at which solvers record the free surface (probe contract snapshot_*)"""
     source: str = field(default="", compare=False)
     raw: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -290,6 +292,9 @@ class Scene:
             if m["frequency_hz"]:
                 motion["frequency_hz"] = m["frequency_hz"]
         d["motion"] = motion
+        d["snapshots_s"] = list(d["snapshots_s"])
+        if not d["snapshots_s"]:
+            del d["snapshots_s"]
         return d
 
 
@@ -561,6 +566,7 @@ def from_dict(doc: dict, where: str = "scene", base_dir: Path | None = None) -> 
         water=Fluid(**doc["water"]) if "water" in doc else WATER,
         air=Fluid(**doc["air"]) if "air" in doc else AIR,
         description=str(doc.get("description", "")),
+        snapshots_s=tuple(sorted(float(t) for t in doc.get("snapshots_s", ()))),
         source=where,
         raw=doc,
     )

@@ -58,11 +58,12 @@ def to_dataset(solver: Solver, complete: bool = True):
         extra.update(elevation=elevation, wave_probes=names)
     if solver.batch_size > 1:
         extra["batch_runs"] = solver.batch_size     # wall_time_s is then the shared device's time (sph.batch)
-    return sloshing.probes.make_dataset(
+    ds = sloshing.probes.make_dataset(
         t, scene=solver.case.scene, total_pressure_pa=p, solver="sph-warp", solver_version=__version__,
         dim=c.dim, phases=solver.phases, resolution_m=c.dp, n_elements=solver.n, n_steps=solver.steps_done(),
         wall_time_s=solver.wall_time, device=str(solver.device), device_name=solver.device.name, complete=int(complete), scheme=solver.scheme_name,
         n_fluid=solver.n_fluid, smoothing_length_m=solver.h, sound_speed_m_s=solver.c0, **extra)
+    return sloshing.probes.add_snapshots(ds, solver.snapshots, "particles", solver.dp_m)
 
 
 def run(scene, config: RunConfig | None = None, motion=None):

@@ -106,7 +106,7 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
             on_done(r)
 
     while active:
-        need = {i: solvers[i].steps_before_check(solvers[i].end_time, t_sim[i]) for i in active}
+        need = {i: solvers[i].steps_before_check(solvers[i].next_stop(), t_sim[i]) for i in active}
         tw = _time.perf_counter()
         while _time.perf_counter() - tw < min(solvers[i].cfg.control.check_every_s for i in active):
             pending = [i for i in active if need[i] > 0]
@@ -120,10 +120,12 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
         for i in list(active):
             s = solvers[i]
             try:
-                t_sim[i] = s.poll(t_sim[i], s.end_time)
+                t_sim[i] = s.poll(t_sim[i], s.next_stop())
             except SimulationError as e:
                 finish(i, str(e))
                 continue
+            while s.snapshot_due():              # free-surface snapshots (Solver.take_snapshot)
+                s.take_snapshot()
             if progress:
                 last[i] = s.report_progress(t_sim[i], wall0[i] + _time.perf_counter() - t0, last[i], s.end_time,
                                             tag=f" [{results[i].job.name}]")

@@ -57,6 +57,7 @@ class Case:
     axis_z: float = 0.0
     end_time: float = 1.0
     scene: object = None             # the originating sloshing scene, if any
+    snapshots_s: tuple = ()          # instants at which the run records the free surface (Scene.snapshots_s) [s]
 
 
 def _polygon_area(poly):
@@ -217,6 +218,7 @@ def case_from_scene(scene, dim: int, end_time=None, motion_dt=1e-3, motion=None)
         axis_z=float(ms.axis_z_m),
         end_time=end,
         scene=scene,
+        snapshots_s=tuple(float(t) for t in getattr(scene, "snapshots_s", ())),
     )
 
 

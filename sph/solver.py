@@ -319,6 +319,19 @@ def two_phase_params(prm: Params, cfg: RunConfig, case: Case, cohesion: float, c
     return prm
 
 
+def tank_frame_xz(pos_world: np.ndarray, case: Case, t: float):
+    """Tank-frame (x, z) [m] of world positions (n, 3) at time t [s]: the inverse of the case's rigid motion
+    (sph/motion.py rigid_inv, on the host)."""
+    ms = case.motion
+    if ms is None:
+        return pos_world[:, 0].copy(), pos_world[:, 2].copy()
+    qx, qz, th = (float(np.interp(t, ms.time_s, a)) for a in (ms.x_m, ms.z_m, ms.theta_rad))
+    c, s = math.cos(th), math.sin(th)
+    dx = pos_world[:, 0] - qx
+    dz = pos_world[:, 2] - qz - case.axis_z
+    return c * dx + s * dz, -s * dx + c * dz + case.axis_z
+
+
 def device_motion(case: Case, end_time: float, device):
     """The prescribed rigid motion as a device table (static when the case has none)."""
     if case.motion is None:
@@ -397,6 +410,8 @@ class Solver:
         self.sample_dt = 1.0 / config.gauges.gauge_rate_hz
         self.n_samples = int(math.floor(self.end_time / self.sample_dt + 1e-9)) + 1
         self.dt_nominal = config.numerics.cfl * h / c_max
+        self.snapshot_requests = sorted(t for t in case.snapshots_s if t <= self.end_time + 1e-12)
+        self.snapshots = []          # sloshing.probes.Snapshot, in time order (take_snapshot)
         self.gauge_names = [gs.name for gs in case.gauges]
         self.n_gauges = len(case.gauges)
         planes = inward_planes(np.asarray(case.polygon, dtype=float))
@@ -755,9 +770,48 @@ class Solver:
         return dt
 
     def run(self, progress=None):
+        """Advance to the end time, stopping at each snapshot instant of the case to record the free surface."""
         progress = self.cfg.control.progress if progress is None else progress
+        while self.next_stop() < self.end_time:
+            self.advance_to(self.next_stop(), progress=progress)
+            self.take_snapshot()
         self.advance_to(self.end_time, progress=progress)
+        self.take_snapshot()          # an instant at the end time
         return self
+
+    # ------------------------------------------------------------------ free-surface snapshots
+    def _pending_snapshots(self) -> list:
+        taken = {s.request_s for s in self.snapshots}
+        return [t for t in self.snapshot_requests if t not in taken]
+
+    def next_stop(self) -> float:
+        """The next snapshot instant not yet recorded, else the end time [s]."""
+        pending = self._pending_snapshots()
+        return pending[0] if pending else self.end_time
+
+    def snapshot_due(self) -> bool:
+        """True when the device time has reached a snapshot instant not yet recorded."""
+        pending = self._pending_snapshots()
+        return bool(pending) and self.time_now() >= pending[0] - 1e-12
+
+    def take_snapshot(self) -> None:
+        """Record the fluid particles (tank frame; water fraction 1 water, 0 air) for the earliest pending instant
+        the device time has reached (sloshing.probes contract 4); in 3D the particles within dp of y = 0."""
+        import sloshing.probes
+
+        if not self.snapshot_due():
+            return
+        wp.synchronize_device(self.device)
+        t = self.time_now()
+        st = self.state
+        fluid = st.kind.numpy() == 0
+        pw = st.pos.numpy()[fluid].astype(np.float64)
+        alpha = (st.mat.numpy()[fluid] == 0).astype(np.float64)
+        if self.dim == 3:
+            slab = np.abs(pw[:, 1]) < self.dp_m
+            pw, alpha = pw[slab], alpha[slab]
+        x_t, z_t = tank_frame_xz(pw, self.case, t)
+        self.snapshots.append(sloshing.probes.Snapshot(self._pending_snapshots()[0], t, x_t, z_t, alpha))
 
     # ------------------------------------------------------------------ restart
     def fingerprint(self) -> dict:

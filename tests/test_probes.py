@@ -255,7 +255,7 @@ def test_elevation_round_trip_with_nan(tmp_path):
     ds = probes.make_dataset(t, np.zeros((t.size, 3)), s, elevation=e, **_kw())
     probes.write(ds, tmp_path / "p.nc")
     back = probes.open(tmp_path / "p.nc")
-    assert probes.has_elevation(back) and back.attrs["contract_version"] == "3"
+    assert probes.has_elevation(back) and back.attrs["contract_version"] == probes.CONTRACT_VERSION == "4"
     assert list(back["wave_probe"].values) == ["W1", "W2"]
     np.testing.assert_array_equal(back["wave_x_m"].values, [-0.14, 0.14])
     np.testing.assert_array_equal(back["elevation_m"].values, e)  # NaN kept where it was

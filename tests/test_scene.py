@@ -170,3 +170,15 @@ def test_with_overrides_refuses_infinite_end():
     for bad in (float("inf"), float("nan")):
         with pytest.raises(SceneError, match="finite"):
             s.with_overrides(end_time_s=bad)
+
+
+def test_snapshot_instants_round_trip_and_bad_ones_are_refused():
+    """Scene.snapshots_s (the free-surface snapshots of the probe contract 4): sorted, kept by to_dict, and a
+    negative or repeated instant is a one-line SceneError naming the key."""
+    doc = scene.load("p25-roll-1.04hz-8.66deg").to_dict()
+    doc["snapshots_s"] = [16.2, 16.0]
+    s = scene.from_dict(doc)
+    assert s.snapshots_s == (16.0, 16.2) and scene.from_dict(s.to_dict()).snapshots_s == (16.0, 16.2)
+    for bad in ([-1.0], [1.0, 1.0], ["x"]):
+        with pytest.raises(SceneError, match="snapshots_s"):
+            scene.from_dict({**doc, "snapshots_s": bad})

@@ -111,3 +111,10 @@ properties:
         then: {required: [table]}
   settle_s: {type: number, minimum: 0, description: "time at rest before the motion starts (paper §4: 5 s)"}
   duration_s: {type: number, minimum: 0, description: "duration of the motion after settling (s)"}
+  snapshots_s:
+    type: array
+    items: {type: number, minimum: 0}
+    uniqueItems: true
+    description: >-
+      instants (s, the run's time axis: settle included) at which the solvers record the free surface
+      (probe contract: snapshot_*); the paper's Figs. 8 and 11 are at 11.0, 11.2, 11.4 s of motion
