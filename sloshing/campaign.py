@@ -38,6 +38,12 @@ def resolve_scene(spec: dict) -> scene.Scene:
     return s
 
 
+def snapshot_instants(camp: dict, comparison: dict) -> tuple[float, ...]:
+    """The free-surface snapshot instants (Scene.snapshots_s) that the comparison's reference run reaches, () without."""
+    s = resolve_scene(camp["runs"][comparison["reference"]])
+    return tuple(t for t in s.snapshots_s if t <= s.end_time_s)
+
+
 def check_campaign(name: str, camp: dict) -> None:
     """What a campaign asks for that no run could deliver, refused before any run starts.
 

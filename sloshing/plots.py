@@ -328,3 +328,64 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
                  "reference than the base, red: further; ×: particle-steps / base's)", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
+
+
+WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
+
+
+def free_surface_snapshots(datasets: dict[str, xr.Dataset], scene: Scene, path: str | Path,
+                           reference: str | None = None) -> Path:
+    """The free surface at the scene's snapshot instants (probe contract 4, ``snapshot_*``): one row per run that
+    carries snapshots (the reference first), one column per requested instant, in the tank frame. Particles
+    (SPH) are dots coloured by phase; cells (interFoam) are coloured by alpha.water, with its 0.5 contour."""
+    from matplotlib.colors import LinearSegmentedColormap
+    from matplotlib.tri import Triangulation
+
+    from sloshing import probes as _probes
+
+    order = ([reference] if reference in datasets else []) + [n for n in datasets if n != reference]
+    rows = [(n, datasets[n], _probes.snapshots(datasets[n])) for n in order]
+    rows = [r for r in rows if r[2]]
+    if not rows:
+        raise ValueError("no run of this comparison carries free-surface snapshots (probe contract 4)")
+    instants = sorted({sh.request_s for _, _, shots in rows for sh in shots})
+    poly = np.vstack([scene.section_polygon(), scene.section_polygon()[:1]])
+    width, height = np.ptp(poly[:, 0]), np.ptp(poly[:, 1])
+    pw = 3.4
+    ph = pw * height / width + 0.35
+    fig, axes = plt.subplots(len(rows), len(instants), figsize=(pw * len(instants), ph * len(rows)), squeeze=False)
+    cmap = LinearSegmentedColormap.from_list("air_water", [AIR_COLOUR, "#f7f7f7", WATER_COLOUR])
+    pts_per_m = 72.0 * pw * 0.92 / width
+    for r, (name, ds, shots) in enumerate(rows):
+        by_request = {sh.request_s: sh for sh in shots}
+        spacing = float(ds.attrs.get("snapshot_spacing_m", 0.005))
+        cells = ds.attrs.get("snapshot_points") == "cells"
+        label = f"{name} ({ds.attrs.get('solver', '?')}, {1e3 * float(ds.attrs.get('resolution_m', 0)):g} mm, " \
+                f"{int(ds.attrs.get('phases', 1))} phase{'s' if int(ds.attrs.get('phases', 1)) > 1 else ''})"
+        for c, t_req in enumerate(instants):
+            ax = axes[r, c]
+            ax.plot(poly[:, 0], poly[:, 1], color="0.2", lw=1.0)
+            ax.set_aspect("equal")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            for side in ax.spines.values():
+                side.set_visible(False)
+            sh = by_request.get(t_req)
+            if sh is None:
+                ax.text(0.5, 0.5, "not reached", transform=ax.transAxes, ha="center", va="center", color="0.4")
+            elif cells:
+                ax.scatter(sh.x_m, sh.z_m, c=sh.alpha, cmap=cmap, vmin=0, vmax=1, marker="s", lw=0,
+                           s=(spacing * pts_per_m) ** 2)
+                if len(sh.x_m) >= 3:
+                    ax.tricontour(Triangulation(sh.x_m, sh.z_m), sh.alpha, levels=[0.5], colors="k", linewidths=0.8)
+            else:
+                water = sh.alpha >= 0.5
+                size = max((0.9 * spacing * pts_per_m) ** 2, 0.5)
+                ax.scatter(sh.x_m[~water], sh.z_m[~water], s=size, color=AIR_COLOUR, lw=0)
+                ax.scatter(sh.x_m[water], sh.z_m[water], s=size, color=WATER_COLOUR, lw=0)
+            when = f"t = {sh.time_s:.3f} s" if sh is not None else f"t = {t_req:.3f} s"
+            ax.set_title(f"{label}\n{when}" if c == 0 else when, fontsize=8, loc="left")
+    fig.suptitle(f"{scene.name}: free surface in the tank frame (blue water, red air; cells: alpha.water, "
+                 "black line alpha = 0.5)", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)

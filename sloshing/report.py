@@ -231,7 +231,8 @@ def band_statements(m: pd.DataFrame) -> str:
 def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures: list[str], sections: list[str],
           speed_csv: str | None, speed_png: str | None, convergence: list[dict], probe_paths: list[str], out: str | Path,
           throughput_csv: str | None = None, throughput_png: str | None = None,
-          stability_csv: str | None = None, factors: list[dict] | None = None) -> Path:
+          stability_csv: str | None = None, factors: list[dict] | None = None,
+          surfaces: dict[str, str] | None = None) -> Path:
     """The campaign's page. ``convergence``: one dict per mesh series, ``name``, ``table`` (per-mesh
     CSV), ``gci`` (GCI CSV), ``figure`` (PNG); each comparison whose reference a series serves
     (:func:`sloshing.campaign.band_series`) shows that series' figure: the reference ± GCI_fine with
@@ -239,7 +240,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
     runs' probe files may then be partial (``complete = 0``: a recorded divergence), and the runs
     table says so. ``speed_csv`` None: no speed-vs-error section (a campaign without comparisons).
     ``factors``: per comparison with a base run, ``comparison``, ``table`` (CSV of
-    :func:`sloshing.factors.table`) and ``figure``, shown in that comparison's section."""
+    :func:`sloshing.factors.table`) and ``figure``, shown in that comparison's section.
+    ``surfaces``: comparison name -> free-surface figure (:func:`sloshing.plots.free_surface_snapshots`)."""
     from sloshing.campaign import band_series
 
     outputs.check_target(out)  # before reading anything
@@ -280,6 +282,11 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                   f"<p>Reference <code>{html.escape(comp['reference'])}</code>; window {comp['window_s'][0]}–{comp['window_s'][1]} s.</p>",
                   '<div style="display:flex;gap:1em;align-items:flex-start">', _img(sec), "</div>",
                   _table(comparison_table(m)), band_statements(m), _img(fig)]
+        if comp["name"] in (surfaces or {}):
+            parts += ["<h3>Free surface at the scene's snapshot instants</h3>",
+                      '<p class="note">Tank frame; SPH particles blue (water) and red (air), interFoam cells by '
+                      "alpha.water with its 0.5 contour; the paper's Fig. 11 shows the same instants of the 25 % "
+                      "roll (experiment, two- and single-phase SPH).</p>", _img(surfaces[comp["name"]])]
         if comp["name"] in by_factors:
             parts += [factors_section(pd.read_csv(by_factors[comp["name"]]["table"]), by_factors[comp["name"]]["figure"])]
         sname, _ = band_series(campaign, comp)

@@ -85,3 +85,39 @@ def test_snapshot_contract_refuses_bad_points():
     ok = probes.Snapshot(0.0, 0.0, np.zeros(3), np.zeros(3), np.ones(3))
     with pytest.raises(probes.ProbeContractError, match="snapshot points"):
         probes.add_snapshots(ds, [ok], "voxels", 0.01)
+
+
+def test_surface_figure_through_the_workflow_into_the_report(tmp_path):
+    """A comparison whose reference reaches its scene's snapshot instants gets the free-surface figure (rule
+    surface_figure) in its report section; synthetic probe files (no solver rule may run): one SPH file with
+    particles, one interFoam-like file with cells."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    sc = sloshing.scene.load(ROLL).with_overrides(end_time_s=16.5)
+    t = np.arange(0.0, 16.5 + 5e-4, 1e-2)
+    xs, zs = np.meshgrid(np.linspace(-0.25, 0.25, 26), np.linspace(0.01, 0.2, 20))
+    x, z = xs.ravel(), zs.ravel()
+    for name, solver, points in (("ref", "openfoam", "cells"), ("sph", "sph", "particles")):
+        ds = probes.make_dataset(t, np.zeros((len(t), 3)), sc, solver=solver, solver_version="0", dim=2, phases=2,
+                                 resolution_m=0.01, n_elements=520, n_steps=10, wall_time_s=1.0, device="cpu")
+        shots = [probes.Snapshot(r, r, x, z, (z < sc.fill_depth_m).astype(float)) for r in sc.snapshots_s]
+        probes.add_snapshots(ds, shots, points, 0.01)
+        out = tmp_path / "results" / "x" / solver / name / "probes.nc"
+        out.parent.mkdir(parents=True)
+        probes.write(ds, out)
+    runs = "".join(f"      {n}: {{solver: {s}, scene: {ROLL}, dim: 2, resolution_m: 0.01, end_time_s: 16.5}}\n"
+                   for n, s in (("ref", "openfoam"), ("sph", "sph")))
+    cfg = tmp_path / "s.yaml"
+    cfg.write_text("campaign: x\ncampaigns:\n  x:\n    description: surface\n    runs:\n" + runs
+                   + "    comparisons:\n      - {name: c, reference: ref, candidates: [sph], window_s: [15.0, 16.5]}\n")
+    r = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(root / "Snakefile"), "-c1", "--configfile", str(cfg),
+                        "-d", str(tmp_path), "--allowed-rules", "prepare_run", "compare", "plot_comparison",
+                        "surface_figure", "speed_vs_error", "throughput", "report"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    assert (tmp_path / "results" / "x" / "figures" / "c-surface.png").stat().st_size > 10_000
+    html = (tmp_path / "reports" / "x.html").read_text()
+    assert "Free surface at the scene's snapshot instants" in html

@@ -40,6 +40,25 @@ rule plot_comparison:
         "../scripts/plot_comparison.py"
 
 
+# The free surface at the scene's snapshot instants (probe contract 4; issue #12 item 6: the paper's Fig. 11),
+# for the comparisons of surface_comparisons (common.smk).
+rule surface_figure:
+    input:
+        probes=probes_of,
+        scene=lambda wc: reference_scene(wc),
+    output:
+        figure="results/{campaign}/figures/{comparison}-surface.png",
+    params:
+        comparison=comparison_spec,
+    log:
+        "results/{campaign}/logs/surface/{comparison}.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/surface_figure.py"
+
+
 # One factor at a time (issue #14 item 3): a comparison with `base: <run>` gets a table of what each of
 # its other candidates' one change does to the error at P1 (sloshing.factors) and its figure.
 rule factors:

@@ -32,6 +32,7 @@ wildcard_constraints:
 
 
 from sloshing.campaign import check_mesh_series, check_sph_batches, mesh_series, mesh_series_files, sph_batch_of
+from sloshing.campaign import snapshot_instants
 from sloshing.factors import check_base
 
 
@@ -109,6 +110,12 @@ def factor_comparisons(campaign):
     return [c["name"] for c in CAMPAIGNS[campaign]["comparisons"] if c.get("base")]
 
 
+def surface_comparisons(campaign):
+    """The comparisons whose reference run reaches a snapshot instant of its scene (the free-surface figure)."""
+    camp = CAMPAIGNS[campaign]
+    return [c["name"] for c in camp["comparisons"] if snapshot_instants(camp, c)]
+
+
 def mesh_convergence_targets(campaign):
     """Every mesh series' per-mesh table and figure (the GCI tables come with the tables)."""
     files = [mesh_series_files(campaign, s) for s in mesh_series(CAMPAIGNS[campaign])]
@@ -134,6 +141,7 @@ def report_inputs(wildcards):
         "stability": stability_targets(c)[:1],
         "factors": [f"results/{c}/factors/{n}.csv" for n in factor_comparisons(c)],
         "factors_png": [f"results/{c}/figures/{n}-factors.png" for n in factor_comparisons(c)],
+        "surface_png": [f"results/{c}/figures/{n}-surface.png" for n in surface_comparisons(c)],
     }
     if not names:  # no comparison: no speed-vs-error table (e.g. the hard campaign: a stability table)
         del d["speed"], d["speed_png"]

@@ -12,6 +12,7 @@ rule report:
         name=lambda wc: wc.campaign,
         series=lambda wc: list(mesh_series(CAMPAIGNS[wc.campaign])),
         factors=lambda wc: factor_comparisons(wc.campaign),
+        surfaces=lambda wc: surface_comparisons(wc.campaign),
     log:
         "results/{campaign}/logs/report.log",
     localrule: True

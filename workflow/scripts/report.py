@@ -15,11 +15,14 @@ def main():
     # report_inputs lists the factor tables and figures in the order of params.factors (common.smk factor_comparisons)
     factors = [{"comparison": n, "table": t, "figure": f}
                for n, t, f in zip(p.factors, i.factors, i.factors_png, strict=True)]
+    # and the free-surface figures in the order of params.surfaces (common.smk surface_comparisons)
+    surfaces = dict(zip(p.surfaces, i.surface_png, strict=True))
     report.build(p.name, p.campaign, list(i.metrics), list(i.figures), list(i.sections),
                  i.speed if "speed" in keys else None, i.speed_png if "speed_png" in keys else None,
                  series, list(i.probes), snakemake.output.html,  # noqa: F821
                  throughput_csv=i.throughput, throughput_png=i.throughput_png,
-                 stability_csv=stability[0] if stability else None, factors=factors)
+                 stability_csv=stability[0] if stability else None, factors=factors,
+                 surfaces=surfaces)
 
 
 run_adapter(snakemake, main)  # noqa: F821
