@@ -23,7 +23,10 @@ valid while the surface stays on the vertical wall); and, for a scene with ``wav
 contract's optional ``elevation_m(time, wave_probe)`` (``case.wave_lines``: ``alpha.water`` in
 every cell each tank-frame vertical crosses, highest 0.5 crossing, sampled every 5 ms and
 interpolated onto the gauge times); ``gauge_alpha(time, probe)``, ``alpha.water`` on each gauge's
-wall face (its wet fraction, an interFoam extra beside the contract). Attributes: the contract's, plus
+wall face (its wet fraction, an interFoam extra beside the contract); for a scene with ``snapshots_s``, the
+contract's optional snapshots (version 4): ``alpha.water`` of every cell (3D: those within one cell of y = 0)
+at each instant within the end time, the cell centres in the tank frame (m), ``snapshot_points = "cells"``,
+``snapshot_spacing_m`` = cell_m (``case`` module docstring, "Snapshots"). Attributes: the contract's, plus
 ``case_dir``, ``length_scale``, ``probe_method``, ``max_co``, checkMesh figures.
 
 Units: the cases run in MILLIMETRES by default (``length_scale = 1000``: blockMesh

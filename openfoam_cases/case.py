@@ -37,6 +37,19 @@ Sources for the settings:
   dummy scotch library (``decomposePar`` stops with "dummy scotchDecomp stub"), so
   ``run.prepare`` falls back to ``hierarchical`` there and records it in the case metadata.
 
+Snapshots (probe contract 4, ``Scene.snapshots_s``): for every instant t_k within the end time the
+controlDict has a ``writeObjects`` function object (:func:`_snapshot_objects`; v1912
+``src/functionObjects/utilities/writeObjects``) that writes ``alpha.water`` alone into the time
+directory ``<t_k>/`` (nothing else: the regular write of every field stays at ``write_interval_s``,
+by default the end time only). Its ``writeControl adjustableRunTime`` with ``writeInterval t_k``
+(v1912 ``timeControlFunctionObject::adjustTimeStep``, called from ``Time::adjustDeltaT``) trims the
+last ~3 time steps before t_k so that one lands on t_k (within round-off; OpenFOAM's own rule, as for
+the regular ``adjustable`` write: the steps are split evenly, so one may be up to 1.5x the Courant
+step, and a step changes by at most 2x), and it writes at the first
+step with t >= t_k - deltaT/2, i.e. at t_k; ``timeEnd t_k + min(max_dt_s, t_k/2)`` stops it writing
+again at 2 t_k, 3 t_k. An instant t_k = 0 is the initial ``0/alpha.water`` (no function object). ``run``
+reads them back (``probes.read_snapshots``).
+
 Pressure reference: the case writes ``constant/hRef`` = fill depth, so interFoam's
 ``gh = g.(C) - ghRef`` is zero on the calm free surface (v1912 ``readhRef.H``/``gh.H``) and the
 initial ``p_rgh = 0`` field is exactly hydrostatic: ``p = p_rgh + rho gh = rho g (d - z)`` in
@@ -71,7 +84,7 @@ from . import motion as omotion
 __all__ = ["CaseError", "CaseBusyError", "CaseSettings", "CasePlan", "settings_with", "plan_case", "block_mesh_dict",
            "control_dict", "fv_schemes", "fv_solution", "decompose_par_dict", "hierarchical_n", "gravity", "h_ref",
            "transport_properties", "turbulence_properties", "dynamic_mesh_dict", "initial_fields", "case_files",
-           "write_case", "initial_alpha", "wave_lines", "load_meta", "is_ours", "case_lock", "check_case_dir", "META_NAME", "GENERATOR"]
+           "write_case", "initial_alpha", "wave_lines", "snapshot_name", "load_meta", "is_ours", "case_lock", "check_case_dir", "META_NAME", "GENERATOR"]
 
 META_NAME = "openfoam_cases.json"
 GENERATOR = "openfoam_cases"  # the marker in META_NAME that says a directory is ours
@@ -204,6 +217,7 @@ class CasePlan:
     y_ref_m: float
     p_ref_pa: float
     motion: object  # sloshing.motion.MotionSeries driving the mesh
+    snapshots_s: tuple = ()  # the scene's snapshot instants (s) within the end time, sorted (module docstring)
 
     @property
     def L(self) -> float:
@@ -246,6 +260,9 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
     ms = motion if motion is not None else omotion.motion_series(scene, end, dt_s=s.motion_dt_s)
     if abs(float(ms.axis_z_m) - float(scene.roll_axis_z_m)) > 1e-9:
         raise CaseError(f"motion series roll axis z={ms.axis_z_m} m differs from the scene's {scene.roll_axis_z_m} m")
+    snaps = [float(t) for t in getattr(scene, "snapshots_s", ())]
+    if not all(math.isfinite(t) and t >= 0 for t in snaps):
+        raise CaseError(f"snapshot instants must be finite and >= 0 s, got {snaps}")
     return CasePlan(
         scene=scene, settings=s, end_time_s=end, poly=poly, mesh=mp,
         gauge_names=tuple(g.name for g in scene.gauges),
@@ -253,6 +270,7 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
         elevation=_elevation_columns(poly, mp) if s.elevation_probes else {},
         wave_lines=wave_lines(scene, poly, mp, y_ref),
         z_ref_m=z_ref, x_ref_m=x_ref, y_ref_m=y_ref, p_ref_pa=p_ref, motion=ms,
+        snapshots_s=tuple(sorted({t for t in snaps if t <= end * (1 + 1e-12)})),  # later ones: never reached
     )
 
 
@@ -303,7 +321,31 @@ def _function_objects(cp: CasePlan) -> dict:
             "writeControl": "runTime",
             "writeInterval": cp.settings.elevation_dt_s,
         }
-    return functions
+    return functions | _snapshot_objects(cp)
+
+
+def snapshot_name(k: int) -> str:
+    """The function object of the plan's k-th snapshot instant (``CasePlan.snapshots_s``)."""
+    return f"snapshot{k}"
+
+
+def _snapshot_objects(cp: CasePlan) -> dict:
+    """One ``writeObjects`` per snapshot instant t > 0: ``alpha.water`` into ``<t>/`` once, at t
+    (module docstring, "Snapshots"); times in s."""
+    out = {}
+    for k, t in enumerate(cp.snapshots_s):
+        if t <= 0:
+            continue  # the initial field 0/alpha.water
+        out[snapshot_name(k)] = {
+            "type": "writeObjects",
+            "libs": ['"libutilityFunctionObjects.so"'],
+            "objects": ["alpha.water"],
+            "writeOption": "anyWrite",
+            "writeControl": "adjustableRunTime",  # lands a step on t (timeControlFunctionObject::adjustTimeStep)
+            "writeInterval": t,
+            "timeEnd": t + min(cp.settings.max_dt_s, t / 2),  # not again at 2t, 3t, ...
+        }
+    return out
 
 
 def control_dict(cp: CasePlan) -> dict:
@@ -534,6 +576,7 @@ def case_meta(cp: CasePlan) -> dict:
         "z_ref_m": cp.z_ref_m,
         "fill_depth_m": float(cp.scene.fill_depth_m),
         "height_m": float(cp.poly[:, 1].max()),
+        "snapshots_s": list(cp.snapshots_s),
     }
 
 

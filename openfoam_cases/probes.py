@@ -32,6 +32,15 @@ Wave probes (``case.wave_lines``): ``postProcessing/waveAlpha/<t>/alpha.water``,
 ``alpha.water`` per cell that each tank-frame vertical line crosses (the cells move with the
 tank); the elevation is ``sloshing.probes.surface_z_m`` (highest alpha = 0.5 crossing, linear
 between the samples' heights) minus the fill depth, NaN where the line is dry or full.
+
+Snapshots (probe contract 4; ``case`` module docstring, "Snapshots"): ``<t>/alpha.water`` written by the
+case's ``writeObjects`` at each instant of ``meta["snapshots_s"]`` (``0/alpha.water`` for t = 0), and the
+cell centres ``0/C`` (``postProcess -func writeCellCentres -time 0``, made by ``run``). The mesh moves as
+a solid body and is at its rest position at t = 0, so ``0/C`` divided by ``length_scale`` is every cell's
+tank-frame position in m at every time; cell order is the same in every field file. Decomposed runs are
+read after ``run`` has reconstructed ``alpha.water`` at those times (:func:`read_snapshots` reads the
+top-level case only). Each request is served by the earliest time directory at or after it (10^-9 s
+relative slack for the directory name's 10 digits), and only within :func:`snapshot_lag_s` of it.
 """
 
 from __future__ import annotations
@@ -40,9 +49,12 @@ from pathlib import Path
 
 import numpy as np
 
-from sloshing.probes import surface_z_m
+from foamlib import FoamFieldFile, FoamFile
 
-__all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes"]
+from sloshing.probes import Snapshot, surface_z_m
+
+__all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes", "field_times", "match_snapshot_times",
+           "snapshot_lag_s", "read_snapshots"]
 
 
 class ProbeReadError(RuntimeError):
@@ -146,3 +158,83 @@ def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = 
                        for i, w in enumerate(lines.values())], axis=1)
         out.update(wave_time_s=tw, wave_probes=list(lines), wave_elevation_m=el)
     return out
+
+
+def field_times(root: str | Path, field: str = "alpha.water") -> list[tuple[float, str]]:
+    """(time in s, directory name) of every time directory under ``root`` that holds ``field``, sorted."""
+    out = []
+    for d in Path(root).iterdir():
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if (d / field).is_file():
+            out.append((t, d.name))
+    return sorted(out)
+
+
+def snapshot_lag_s(meta: dict) -> float:
+    """Latest a snapshot may come after its request (s): two of the longest time steps (``max_dt_s``; OpenFOAM's
+    write-time adjustment may stretch one step up to 2x, v1912 ``Time::adjustDeltaT``)."""
+    return 2.0 * float(meta["settings"]["max_dt_s"])
+
+
+def match_snapshot_times(requests: list[float], times: list[tuple[float, str]], lag_s: float) -> dict[float, str]:
+    """{request (s): directory name}: the earliest of ``times`` (``field_times``) at or after each request, if it
+    is within ``lag_s``; a request without one is left out. A directory serves one request (the first)."""
+    out, used = {}, set()
+    for r in sorted(requests):
+        tol = 1e-9 * max(1.0, abs(r))
+        after = [(t, n) for t, n in times if t >= r - tol]
+        if after and after[0][0] - r <= lag_s and after[0][1] not in used:
+            out[r] = after[0][1]
+            used.add(after[0][1])
+    return out
+
+
+def _time_of(d: Path) -> float:
+    """The time (s) of a written time directory: ``uniform/time``'s ``value`` (full precision), else its name."""
+    try:
+        return float(FoamFile(d / "uniform/time")["value"])
+    except Exception:  # noqa: BLE001 - a directory without uniform/time (reconstructed, or cut by a kill)
+        return float(d.name)
+
+
+def read_snapshots(case_dir: str | Path, meta: dict, *, complete: bool = True) -> list[Snapshot]:
+    """The case's free-surface snapshots (module docstring) as ``sloshing.probes.Snapshot`` (x, z in m, tank frame).
+
+    Needs ``0/C`` (``run`` writes it). 3D: only the cells whose centre is within one cell size (``cell_m``) of
+    the mid-plane y = 0. A finished run (``complete``) must have every instant of ``meta["snapshots_s"]``: one
+    missing raises :class:`ProbeReadError`; a partial run gives the instants it reached.
+    """
+    case = Path(case_dir)
+    requests = [float(t) for t in meta.get("snapshots_s") or []]
+    if not requests:
+        return []
+    s = meta["settings"]
+    L, cell = float(s.get("length_scale", 1.0)), float(s["cell_m"])
+    cfile = case / "0" / "C"
+    if not cfile.is_file():
+        raise ProbeReadError(f"no cell centres {cfile} (postProcess -func writeCellCentres -time 0)")
+    c = np.asarray(FoamFieldFile(cfile).internal_field, dtype=float).reshape(-1, 3) / L
+    keep = np.abs(c[:, 1]) <= cell if int(s["dim"]) == 3 else np.ones(len(c), bool)
+    found = match_snapshot_times(requests, field_times(case), snapshot_lag_s(meta))
+    missing = [r for r in requests if r not in found]
+    if complete and missing:
+        raise ProbeReadError(f"{case}: no alpha.water written at or within {snapshot_lag_s(meta):g} s after the snapshot "
+                             f"instant(s) {missing} s of a finished run (the case's writeObjects snapshot* function objects)")
+    shots = []
+    for r, name in sorted(found.items()):
+        f = case / name / "alpha.water"
+        try:
+            a = np.asarray(FoamFieldFile(f).internal_field, dtype=float)
+        except Exception as exc:  # noqa: BLE001 - foamlib raises several kinds for a cut file
+            if not complete:
+                continue  # a partial run: the file a kill cut is left out
+            raise ProbeReadError(f"{f}: unreadable ({type(exc).__name__}: {str(exc).splitlines()[0][:80] if str(exc) else ''})") from None
+        if a.ndim == 0:  # "uniform v"
+            a = np.full(len(c), float(a))
+        if a.shape != (len(c),):
+            raise ProbeReadError(f"{f}: {a.size} values for {len(c)} cells")
+        shots.append(Snapshot(request_s=r, time_s=_time_of(case / name), x_m=c[keep, 0], z_m=c[keep, 2], alpha=a[keep]))
+    return shots

@@ -8,7 +8,13 @@ package does, ``prepare`` rewrites the method to ``hierarchical`` with the case'
 refuses root without it; ``--oversubscribe`` is added when N exceeds the CPU count). The
 probe function objects write from the master into ``<case>/postProcessing``, so nothing
 needs reconstructing; the final fields stay in ``processor*/`` (``reconstructPar`` them to
-look at them).
+look at them), except the snapshots' ``alpha.water``, which :func:`to_dataset` reconstructs
+(``reconstructPar -fields '(alpha.water)' -time <the snapshot times>``) to read them.
+
+Snapshots (probe contract 4; ``case`` module docstring, "Snapshots"): :func:`to_dataset` writes the
+cell centres ``0/C`` (``postProcess -func writeCellCentres -time 0``, on the undecomposed mesh at
+its rest position), reconstructs a decomposed run's snapshot fields and adds them with
+``sloshing.probes.add_snapshots(ds, shots, "cells", cell_m)`` (``probes.read_snapshots``).
 
 Failure handling: a missing binary raises :class:`OpenFOAMNotFoundError` naming it; a solver
 that exits non-zero, prints ``FOAM FATAL`` or stops before the end time raises
@@ -64,7 +70,7 @@ from . import probes as oprobes
 
 __all__ = ["OpenFOAMError", "OpenFOAMNotFoundError", "OpenFOAMRunError", "OpenFOAMDivergedError",
            "OpenFOAMInterruptedError", "LogWatch", "run", "run_case", "prepare", "foam_env", "to_dataset",
-           "partial_dataset"]
+           "partial_dataset", "snapshot_fields"]
 
 SOLVER_VERSION = "v1912"
 _TIME_RE = re.compile(r"^Time = ([0-9.eE+-]+)\s*$", re.M)
@@ -423,6 +429,8 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
         sprobes.add_elevation(ds, e, scene, r["wave_probes"])
         ds["elevation_m"].attrs["method"] = ("alpha.water of each cell the tank-frame line crosses (probes, fixedLocations "
                                              "false), highest 0.5 crossing; sampled every elevation_dt_s")
+    if meta.get("snapshots_s"):
+        _add_snapshots(ds, case_dir, meta, complete)
     if "eta_time_s" in r:
         t_eta = r["eta_time_s"]
         for side in ("left", "right"):
@@ -432,7 +440,42 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
                 "long_name": f"free-surface elevation above the calm level next to the {side} wall (alpha integral)",
                 "x_m": meta["elevation"][f"x_{side}_m"],
             })
-    return ds
+    return sprobes.validate(ds)
+
+
+def snapshot_fields(case_dir: str | Path, meta: dict) -> None:
+    """Make what ``probes.read_snapshots`` reads: ``0/C`` (cell centres, case units) and, for a decomposed run,
+    ``<t>/alpha.water`` of the snapshot times reconstructed from ``processor*/`` (only those, only alpha.water)."""
+    case = Path(case_dir)
+    env = foam_env()
+    if not (case / "0/C").is_file():
+        _need("postProcess", env)
+        _run_tool(["postProcess", "-func", "writeCellCentres", "-time", "0"], case, "log.writeCellCentres", env)
+    if int(meta["settings"].get("threads", 1)) <= 1 or not (case / "processor0").is_dir():
+        return
+    found = oprobes.match_snapshot_times(meta["snapshots_s"], oprobes.field_times(case / "processor0"),
+                                         oprobes.snapshot_lag_s(meta))
+    names = sorted({n for n in found.values() if not (case / n / "alpha.water").is_file()}, key=float)
+    if names:
+        _need("reconstructPar", env)
+        _run_tool(["reconstructPar", "-fields", "(alpha.water)", "-time", ",".join(names)], case, "log.reconstructPar", env)
+
+
+def _add_snapshots(ds: xr.Dataset, case_dir: str | Path, meta: dict, complete: bool) -> None:
+    """The snapshots into ``ds`` (contract 4, points "cells", spacing cell_m). A partial run keeps its record
+    without them when they cannot be read (attribute ``snapshot_note`` says why)."""
+    try:
+        snapshot_fields(case_dir, meta)
+        shots = oprobes.read_snapshots(case_dir, meta, complete=complete)
+    except (OpenFOAMError, oprobes.ProbeReadError) as exc:
+        if complete:
+            raise
+        ds.attrs["snapshot_note"] = f"snapshots left out of this partial result: {exc}"
+        return
+    sprobes.add_snapshots(ds, shots, "cells", float(meta["settings"]["cell_m"]))
+    if shots:
+        ds.attrs["snapshot_method"] = ("alpha.water of every cell (writeObjects at each instant, adjustableRunTime), "
+                                       "cell centres at t = 0 (the mesh moves as a solid body)")
 
 
 _CLOCK_RE = re.compile(r"ClockTime = ([0-9.eE+-]+) s")

@@ -1149,3 +1149,91 @@ def test_hybrid_holds_hydrostatics_at_rest(tmp_path, name):
         bound = 0.01 * scale if scale > 0 else 0.05
         assert np.abs(ds.pressure.sel(probe=g.name).values).max() <= bound, g.name
     assert ds.attrs["n_steps"] <= 1.05 * (1.0 / 5e-3) + 20
+
+
+# ---------------------------------------------------------------------------------------
+# free-surface snapshots (probe contract 4, Scene.snapshots_s; issue #12 item 6)
+
+def _inside_convex(poly: np.ndarray, x: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """True where (x, z) lies strictly inside the counter-clockwise convex polygon ``poly``."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    cross = (b[:, 0] - a[:, 0])[:, None] * (z[None] - a[:, 1:2]) - (b[:, 1] - a[:, 1])[:, None] * (x[None] - a[:, 0:1])
+    return (cross > 0).all(axis=0)
+
+
+def test_snapshot_instants_make_one_write_objects_each_and_none_past_the_end(tmp_path):
+    """One writeObjects (alpha.water only, adjustableRunTime at the instant) per instant in (0, end]; t = 0 is
+    the initial field; an instant after the end time gets nothing; the regular write stays at the end."""
+    sc = _scene("p25-rest").with_overrides(snapshots_s=(0.5, 0.1, 0.0, 0.05), end_time_s=0.1)
+    meta = oc.write_case(sc, tmp_path / "c", cell_m=0.01)
+    assert meta["snapshots_s"] == [0.0, 0.05, 0.1]
+    cd = FoamFile(tmp_path / "c/system/controlDict")
+    snaps = {k: v for k, v in cd["functions"].items() if k.startswith("snapshot")}
+    assert sorted(snaps) == ["snapshot1", "snapshot2"]
+    for k, t in (("snapshot1", 0.05), ("snapshot2", 0.1)):
+        fo = snaps[k]
+        assert fo["type"] == "writeObjects" and list(fo["objects"]) == ["alpha.water"]
+        assert fo["writeControl"] == "adjustableRunTime" and fo["writeInterval"] == t and t < fo["timeEnd"] < 2 * t
+    assert cd["writeControl"] == "adjustable" and cd["writeInterval"] == 0.1
+    bare = oc.write_case(_scene("p25-rest"), tmp_path / "d", cell_m=0.01, end_time_s=0.1)
+    assert bare["snapshots_s"] == [] and not any(k.startswith("snapshot") for k in FoamFile(tmp_path / "d/system/controlDict")["functions"])
+    with pytest.raises(oc.CaseError, match="snapshot"):
+        oc.write_case(sc.with_overrides(snapshots_s=(-0.1,)), tmp_path / "e", cell_m=0.01)
+
+
+def test_missing_snapshot_fails_a_finished_case_but_not_a_partial_one(tmp_path):
+    """read_snapshots without interFoam: fields copied by hand. A finished run missing an instant raises, naming
+    it; a directory more than snapshot_lag_s after the instant does not stand in for it; a partial run gives what
+    it has."""
+    from foamlib import DimensionSet
+
+    from openfoam_cases import probes as oprobes
+
+    sc = _scene("p25-rest").with_overrides(snapshots_s=(0.0, 0.05, 0.08), end_time_s=0.1)
+    c = tmp_path / "c"
+    meta = oc.write_case(sc, c, cell_m=0.01)
+    cp = ocase.plan_case(sc, ocase.settings_with(None, cell_m=0.01))
+    cen = np.array([_centroid(q) for q in omesh.cell_polygons(cp.poly, cp.mesh)])
+    ocase._field(c / "0/C", "volVectorField", "C", DimensionSet(length=1),
+                 1000.0 * np.column_stack([cen[:, 0], np.zeros(len(cen)), cen[:, 1]]), {"walls": {"type": "calculated"}})
+    for name in ("0.05", "0.1"):  # 0.1: 20 ms after 0.08 s, beyond 2 max_dt_s = 10 ms
+        (c / name).mkdir()
+        shutil.copy(c / "0/alpha.water", c / name / "alpha.water")
+    with pytest.raises(oprobes.ProbeReadError, match=r"\[0\.08\]"):
+        oprobes.read_snapshots(c, meta)
+    shots = oprobes.read_snapshots(c, meta, complete=False)
+    assert [(s.request_s, s.time_s) for s in shots] == [(0.0, 0.0), (0.05, 0.05)]
+    assert np.allclose(shots[1].x_m, cen[:, 0]) and np.allclose(shots[1].z_m, cen[:, 1])
+
+
+@needs_of
+@pytest.mark.parametrize("threads", [1, 2])
+def test_snapshots_of_a_tank_at_rest_hold_the_calm_level(tmp_path, threads):
+    """A coarse 2D tank at rest: alpha.water of every cell at 0, 0.05 and 0.1 s (0.3 s is past the end: absent),
+    each at the first time step at or after its instant, the points the cell centres inside the section, and
+    along the central cell column the alpha = 0.5 level at the fill depth within one cell. Decomposed (2 ranks):
+    the fields are reconstructed."""
+    sc, cell = _scene("p25-rest").with_overrides(snapshots_s=(0.0, 0.05, 0.1, 0.3), end_time_s=0.1), 0.008
+    ds = oc.run(sc, cell_m=cell, end_time_s=0.1, threads=threads, case_dir=tmp_path / "c", progress=False)
+    back = sprobes.open(sprobes.write(ds, tmp_path / "p.nc"))
+    shots = sprobes.snapshots(back)
+    assert [s.request_s for s in shots] == [0.0, 0.05, 0.1]
+    assert back.attrs["snapshot_points"] == "cells" and back.attrs["snapshot_spacing_m"] == cell
+    steps = np.array([0.0] + [float(t) for t in orun._TIME_RE.findall((tmp_path / "c/log.interFoam").read_text())])
+    for s in shots:
+        k = int(np.argmax(steps >= s.request_s - 1e-12))  # the first step at or after the instant
+        assert s.time_s == pytest.approx(steps[k], abs=1e-12) and s.time_s - s.request_s <= steps[k] - steps[max(k - 1, 0)]
+    meta = ocase.load_meta(tmp_path / "c")
+    poly = sc.section_polygon()
+    d = sc.fill_depth_m
+    for s in shots:
+        assert len(s.x_m) == meta["n_cells"] and _inside_convex(poly, s.x_m, s.z_m).all()
+        assert np.array_equal(s.x_m, shots[0].x_m) and np.array_equal(s.z_m, shots[0].z_m)
+        col = np.abs(s.x_m - s.x_m[np.argmin(np.abs(s.x_m))]) < 1e-9
+        o = np.argsort(s.z_m[col])
+        level = float(sprobes.surface_z_m(s.z_m[col][o], s.alpha[col][o]))
+        # at rest the VOF interface stays where the exact initial water fraction puts it: between the centres of
+        # the cells around z = d, i.e. within one cell of d (measured +1.44 mm at 8 mm, as the wave probes)
+        assert abs(level - d) < cell, (s.time_s, level)
+        # and alpha itself does not move at rest (measured: max change 0 over 0.1 s, serial and 2 ranks)
+        assert np.abs(s.alpha - shots[0].alpha).max() < 1e-6

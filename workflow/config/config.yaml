@@ -136,6 +136,18 @@ campaigns:
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
+  fig11:
+    description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
+    # a two-phase roll blow-up is a result, recorded (status.json) rather than lost
+    on_divergence: record
+    runs:
+      of-4mm:     {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, end_time_s: 16.5}
+      sph-1phase: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, end_time_s: 16.5, options: {coefsound: 20}}
+      # the cheap two-phase model with the single-phase run's coefh 1.2 / coefsound 20, so only the air differs
+      sph-air:    {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, end_time_s: 16.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null}}
+    comparisons:
+      - {name: p25-roll, reference: of-4mm, window_s: [15.0, 16.5], candidates: [sph-1phase, sph-air]}
+
   hard:
     description: "The violent paper cases (issue #13 item 4): 25 % roll 8.66 deg 1.04 Hz and 50 % roll 8.66 deg 1.30 Hz, 35 s, interFoam and 2D SPH (DBC and mDBC walls) at the coarsest resolution worth running; a stability table, and stability_check fails if any run stops early."
     # a diverged run is recorded (status.json, probes so far marked complete = 0), not lost; no comparisons,
