@@ -165,8 +165,11 @@ batch)     # sph batch against one after the other: the paper campaign's 2D SPH 
   timeout ${BATCH_TIMEOUT:-400} python3 benchmarks/batch_speed.py --device cuda --sim-s ${SIM_S:-0.5} \
       --out $OUT/batch_speed.json 2>&1 | f | tail -25
   timeout 90 python3 benchmarks/restart_check.py --device cuda --out $OUT/restart_cuda.json 2>&1 | f | tail -4
-  timeout 120 python3 benchmarks/two_phase_dt.py --device cuda --dp 0.005 --end 1.0 --mokos-end 0.05 2>&1 | f \
-      | tee $OUT/two_phase_dt_cuda.log
+  timeout 120 python3 benchmarks/two_phase_dt.py --device cuda --dp 0.005 --end 1.0 --mokos-end 0.05 \
+      --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
+  # 3D two-phase at dp 1.6 mm (issue #12: what the paper called infeasible): particles, rate, wall per simulated s
+  timeout ${TP3D_TIMEOUT:-120} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \
+      --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
   if python3 -c "import pytest" 2>/dev/null; then
     timeout ${PYTEST_TIMEOUT:-90} python3 -m pytest -q -m gpu tests/test_sph_two_phase.py tests/test_sph_batch.py 2>&1 | tail -5 \
         | tee $OUT/pytest_gpu.log
