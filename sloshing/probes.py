@@ -228,6 +228,9 @@ def add_elevation(ds: xr.Dataset, elevation: np.ndarray, scene: Scene, wave_prob
 
 
 SNAPSHOT_POINTS = ("particles", "cells")
+# A VOF volume fraction overshoots [0, 1] by round-off of its bounded advection (interFoam's MULES limiter holds it
+# to about its solver tolerance: -4.5e-6 seen in the fig11 4 mm roll at 16 s); beyond this a field is broken.
+SNAPSHOT_ALPHA_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -257,7 +260,7 @@ def add_snapshots(ds: xr.Dataset, shots: list[Snapshot], points: str, spacing_m:
             raise ProbeContractError(f"snapshot at {s.time_s} s: x, z and alpha differ in length ({len(x)}, {len(z)}, {len(a)})")
         if not (np.isfinite(x).all() and np.isfinite(z).all() and np.isfinite(a).all()):
             raise ProbeContractError(f"snapshot at {s.time_s} s holds non-finite values")
-        if a.size and (a.min() < -1e-6 or a.max() > 1 + 1e-6):
+        if a.size and (a.min() < -SNAPSHOT_ALPHA_TOLERANCE or a.max() > 1 + SNAPSHOT_ALPHA_TOLERANCE):
             raise ProbeContractError(f"snapshot at {s.time_s} s: alpha outside 0..1 ({a.min():.3g} .. {a.max():.3g})")
         grid["x"][i, : len(x)], grid["z"][i, : len(x)], grid["alpha"][i, : len(x)] = x, z, np.clip(a, 0.0, 1.0)
     t = np.array([s.time_s for s in shots], dtype=np.float64)

@@ -85,6 +85,10 @@ def test_snapshot_contract_refuses_bad_points():
     ok = probes.Snapshot(0.0, 0.0, np.zeros(3), np.zeros(3), np.ones(3))
     with pytest.raises(probes.ProbeContractError, match="snapshot points"):
         probes.add_snapshots(ds, [ok], "voxels", 0.01)
+    # VOF round-off (MULES: -4.5e-6 in an interFoam roll) is kept, clipped into [0, 1]
+    vof = probes.Snapshot(0.0, 0.0, np.zeros(3), np.zeros(3), np.array([-4.5e-6, 0.5, 1.0 + 2e-6]))
+    out = probes.add_snapshots(ds.copy(), [vof], "cells", 0.004)
+    assert float(out["snapshot_alpha"].min()) == 0.0 and float(out["snapshot_alpha"].max()) == 1.0
 
 
 def test_surface_figure_through_the_workflow_into_the_report(tmp_path):
