@@ -13,8 +13,8 @@ export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage mini quick profile one compare bar finish paper sweep batch workflow)" >&2; exit 2 ;;
+  stage|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage mini quick profile one compare bar finish paper sweep batch twophase workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -160,20 +160,21 @@ sweep)     # throughput vs particle count, 10 k to 5 M, with the fastest set-ups
       $(sed 's/--lanes3d/--lanes/; s/--set3d nbr_layout=/--layout /; s/--set3d/--set/g' /tmp/best_args_3d 2>/dev/null || echo --lanes 4) \
       --skin-h 0.15 --rebuild 5 --steps 60 --reps 2 --out $OUT/profile_3d_skin0.15.json 2>&1 | f
   ;;
-batch)     # sph batch against one after the other: the paper campaign's 2D SPH set for SIM_S s each (issue #15 item 3),
-           # then the two-phase models on CUDA (time step, and CPU = CUDA where pytest is there)
+batch)     # sph batch against one after the other: the paper campaign's 2D SPH set for SIM_S s each (issue #15 item 3)
   timeout ${BATCH_TIMEOUT:-400} python3 benchmarks/batch_speed.py --device cuda --sim-s ${SIM_S:-0.5} \
       --out $OUT/batch_speed.json 2>&1 | f | tail -25
-  timeout 90 python3 benchmarks/restart_check.py --device cuda --out $OUT/restart_cuda.json 2>&1 | f | tail -4
-  timeout 120 python3 benchmarks/two_phase_dt.py --device cuda --dp 0.005 --end 1.0 --mokos-end 0.05 \
-      --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
-  # 3D two-phase at dp 1.6 mm (issue #12: what the paper called infeasible): particles, rate, wall per simulated s
-  timeout ${TP3D_TIMEOUT:-120} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \
-      --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
+  [ -n "$SKIP_RESTART" ] || timeout 90 python3 benchmarks/restart_check.py --device cuda --out $OUT/restart_cuda.json 2>&1 | f | tail -4
+  ;;
+twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if there), time step and cost in 2D at
+           # dp 5 mm, then 3D at dp 1.6 mm (particles, rate, wall per simulated second)
   if python3 -c "import pytest" 2>/dev/null; then
-    timeout ${PYTEST_TIMEOUT:-90} python3 -m pytest -q -m gpu tests/test_sph_two_phase.py tests/test_sph_batch.py 2>&1 | tail -5 \
-        | tee $OUT/pytest_gpu.log
+    timeout ${PYTEST_TIMEOUT:-120} python3 -m pytest -q -p no:cacheprovider -m gpu tests/test_sph_two_phase.py \
+        tests/test_sph_batch.py 2>&1 | tail -5 | tee $OUT/pytest_gpu.log
   else echo "no pytest on this machine"; fi
+  timeout ${TP2D_TIMEOUT:-120} python3 benchmarks/two_phase_dt.py --device cuda --dp 0.005 --end 1.0 --mokos-end 0.05 \
+      --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
+  timeout ${TP3D_TIMEOUT:-150} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \
+      --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
   ;;
 workflow)  # Snakemake on the GPU box: SMK_TARGET (default: the paper campaign's coarse 2D batch) with the project's own
            # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar (untar it in the CPU box's checkout)
