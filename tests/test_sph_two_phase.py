@@ -503,6 +503,34 @@ def test_p25_roll_survives_with_air():
     assert dt > 0.2 * s.dt_nominal
 
 
+@pytest.mark.slow
+def test_p25_roll_survives_with_air_mokos():
+    """The faithful model (Table 6 constants: c_W 46.5, c_A 343 m/s, X, cohesion; eqs. 10, 13) in the same violent
+    roll as test_p25_roll_survives_with_air, at dp 10 mm (110 water and 450 air particles: a stability check, not
+    an accuracy one) because its dt (CFL h / c_A) is 7x riemann's: settle 0.2 s, ramp 0.3 s, 2 s at full
+    amplitude. Same criteria: the run's guard (NaN, escape, density band, dt collapse), counts, finite gauges,
+    the last dt within a factor 5 of nominal. 2026-12-22 on the shared 2-core box: passed, 321,856 steps in
+    606 s, final dt 7.80 us (nominal 7.83), water 996.8-999.8, air 1.209-1.229 kg/m^3, no isolated air."""
+    import dataclasses
+
+    scene = sloshing.scene.load("p25-roll-1.04hz-8.66deg")
+    scene = scene.with_overrides(settle_s=0.2, motion=dataclasses.replace(scene.motion, ramp_s=0.3), end_time_s=2.5)
+    cfg = sph.RunConfig.flat(dim=2, dp=0.01, device="cpu", progress=False, end_time=2.5, phases=2,
+                             two_phase="mokos", air_isolated="count")
+    s = sph.make_solver(scene, cfg)
+    s.run()
+    P, w, ai = _phase_masks(s)
+    ds = sph.to_dataset(s)
+    dt = float(s.state.dt.numpy()[0])
+    print(f"roll 8.66 deg mokos: {s.summary()}; final dt {dt * 1e6:.2f} us (nominal {s.dt_nominal * 1e6:.2f}); "
+          f"rho water [{P['rho'][w].min():.1f}, {P['rho'][w].max():.1f}], air [{P['rho'][ai].min():.3f}, "
+          f"{P['rho'][ai].max():.3f}]; isolated air {s.air_isolated_count()}")
+    assert s.time_now() >= 2.5 - 1e-9
+    assert w.sum() == s.n_water and ai.sum() == s.n_air
+    assert np.all(np.isfinite(ds["pressure"].values))
+    assert dt > 0.2 * s.dt_nominal
+
+
 # ------------------------------------------------------------------------------------------------ GPU
 @pytest.mark.gpu
 @pytest.mark.skipif(not HAS_CUDA, reason="needs a CUDA device")
