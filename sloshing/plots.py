@@ -373,11 +373,15 @@ def free_surface_snapshots(datasets: dict[str, xr.Dataset], scene: Scene, path: 
             sh = by_request.get(t_req)
             if sh is None:
                 ax.text(0.5, 0.5, "not reached", transform=ax.transAxes, ha="center", va="center", color="0.4")
+            elif cells and len(sh.x_m) >= 3:
+                # alpha interpolated between cell centres (a Delaunay triangulation: no gaps where the hybrid
+                # mesh's cells differ in size, as squares of the nominal cell size leave)
+                tri = Triangulation(sh.x_m, sh.z_m)
+                ax.tripcolor(tri, sh.alpha, cmap=cmap, vmin=0, vmax=1, shading="gouraud", rasterized=True)
+                ax.tricontour(tri, sh.alpha, levels=[0.5], colors="k", linewidths=0.8)
             elif cells:
                 ax.scatter(sh.x_m, sh.z_m, c=sh.alpha, cmap=cmap, vmin=0, vmax=1, marker="s", lw=0,
                            s=(spacing * pts_per_m) ** 2)
-                if len(sh.x_m) >= 3:
-                    ax.tricontour(Triangulation(sh.x_m, sh.z_m), sh.alpha, levels=[0.5], colors="k", linewidths=0.8)
             else:
                 water = sh.alpha >= 0.5
                 size = max((0.9 * spacing * pts_per_m) ** 2, 0.5)
