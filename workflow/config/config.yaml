@@ -127,15 +127,15 @@ campaigns:
       of-4mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
       of-3mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
       sph-base:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
-      # sph-dp4mm: not run yet (stopped for time, 2026-12-18):
-      # sph-dp4mm:     {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
+      sph-dp4mm:     {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
       sph-cs60:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 60}}
       sph-alpha0.01: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01}}
       # sph-mdbc: diverged at t = 10.84 s on 2026-12-18 (a negative time-step bound from an mDBC wall density of about
       # -500 rho0), then, with the fit clamped to the density band (sph/boundary.py), set a run-up particle at the wall
       # aside at 8.48 s and stopped at 9.81 s on a second one (stray_max_fraction: 1 of 516 fluid particles allowed):
-      # mDBC at dp 5 mm does not survive this sway yet:
-      # sph-mdbc:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, boundary: mdbc}}
+      # mDBC at dp 5 mm does not survive this sway with the default guard. As a diagnostic of what the walls do to P1
+      # (not a setting to use), this run lets 1 % of the fluid (5 particles) be set aside; the count is in its probes
+      sph-mdbc:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, boundary: mdbc, stray_max_fraction: 0.01}}
       sph-fourtakas: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, density_diffusion: fourtakas}}
       sph-offset1.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 1.0}}
       sph-offset2.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, gauge_offset_h: 2.0}}
@@ -149,8 +149,7 @@ campaigns:
     comparisons:
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-cs60, sph-alpha0.01, sph-fourtakas, sph-offset1.0h, sph-offset2.0h,
-                      sph-a0.01-fourtakas, sph-air]}
-      # to add once run: sph-dp4mm, sph-mdbc (commented out above)
+                      sph-a0.01-fourtakas, sph-air, sph-dp4mm, sph-mdbc]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
