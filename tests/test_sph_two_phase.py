@@ -477,58 +477,43 @@ def test_mokos_p25_sway_runs():
     assert dt > 0.9 * dt0
 
 
-@pytest.mark.slow
-def test_p25_roll_survives_with_air():
-    """Density ratio 829 in p25 roll 8.66 deg (docs Sec. 5.4): settle 0.2 s, ramp 0.3 s, 2 s at full amplitude;
-    riemann, dp 5 mm, coefsound 20: no NaN, no particle leaving the tank, no dt collapse (the run's guard), both
-    phases' densities in band, water count unchanged, gauges finite."""
+def _violent_roll_survives(label: str, dp: float, **two_phase):
+    """p25 roll 8.66 deg (docs Sec. 5.4) with air: settle 0.2 s, ramp 0.3 s, 2 s at full amplitude. Passes when the
+    run's guard raises nothing (NaN, a particle leaving the tank, a density out of band, dt collapse), both phases
+    keep their particle counts, the gauges are finite and the last dt is within a factor 5 of nominal."""
     import dataclasses
 
     scene = sloshing.scene.load("p25-roll-1.04hz-8.66deg")
     scene = scene.with_overrides(settle_s=0.2, motion=dataclasses.replace(scene.motion, ramp_s=0.3), end_time_s=2.5)
-    cfg = sph.RunConfig.flat(dim=2, dp=0.005, device="cpu", progress=False, end_time=2.5, phases=2,
-                             two_phase="riemann", coefh_two_phase=None, coefsound_two_phase=20.0,
-                             air_isolated="count")
+    cfg = sph.RunConfig.flat(dim=2, dp=dp, device="cpu", progress=False, end_time=2.5, phases=2,
+                             air_isolated="count", **two_phase)
     s = sph.make_solver(scene, cfg)
     s.run()                                   # raises SimulationError on NaN, escape, band or dt collapse
     P, w, ai = _phase_masks(s)
     ds = sph.to_dataset(s)
     dt = float(s.state.dt.numpy()[0])
-    print(f"roll 8.66 deg two-phase: {s.summary()}; final dt {dt * 1e6:.1f} us (nominal {s.dt_nominal * 1e6:.1f});"
-          f" rho water [{P['rho'][w].min():.1f}, {P['rho'][w].max():.1f}], air [{P['rho'][ai].min():.3f}, "
-          f"{P['rho'][ai].max():.3f}]")
-    assert s.time_now() >= 2.5 - 1e-9
-    assert w.sum() == s.n_water and ai.sum() == s.n_air
-    assert np.all(np.isfinite(ds["pressure"].values))
-    assert dt > 0.2 * s.dt_nominal
-
-
-@pytest.mark.slow
-def test_p25_roll_survives_with_air_mokos():
-    """The faithful model (Table 6 constants: c_W 46.5, c_A 343 m/s, X, cohesion; eqs. 10, 13) in the same violent
-    roll as test_p25_roll_survives_with_air, at dp 10 mm (110 water and 450 air particles: a stability check, not
-    an accuracy one) because its dt (CFL h / c_A) is 7x riemann's: settle 0.2 s, ramp 0.3 s, 2 s at full
-    amplitude. Same criteria: the run's guard (NaN, escape, density band, dt collapse), counts, finite gauges,
-    the last dt within a factor 5 of nominal. 2026-12-22 on the shared 2-core box: passed, 321,856 steps in
-    606 s, final dt 7.80 us (nominal 7.83), water 996.8-999.8, air 1.209-1.229 kg/m^3, no isolated air."""
-    import dataclasses
-
-    scene = sloshing.scene.load("p25-roll-1.04hz-8.66deg")
-    scene = scene.with_overrides(settle_s=0.2, motion=dataclasses.replace(scene.motion, ramp_s=0.3), end_time_s=2.5)
-    cfg = sph.RunConfig.flat(dim=2, dp=0.01, device="cpu", progress=False, end_time=2.5, phases=2,
-                             two_phase="mokos", air_isolated="count")
-    s = sph.make_solver(scene, cfg)
-    s.run()
-    P, w, ai = _phase_masks(s)
-    ds = sph.to_dataset(s)
-    dt = float(s.state.dt.numpy()[0])
-    print(f"roll 8.66 deg mokos: {s.summary()}; final dt {dt * 1e6:.2f} us (nominal {s.dt_nominal * 1e6:.2f}); "
+    print(f"roll 8.66 deg {label}: {s.summary()}; final dt {dt * 1e6:.2f} us (nominal {s.dt_nominal * 1e6:.2f}); "
           f"rho water [{P['rho'][w].min():.1f}, {P['rho'][w].max():.1f}], air [{P['rho'][ai].min():.3f}, "
           f"{P['rho'][ai].max():.3f}]; isolated air {s.air_isolated_count()}")
     assert s.time_now() >= 2.5 - 1e-9
     assert w.sum() == s.n_water and ai.sum() == s.n_air
     assert np.all(np.isfinite(ds["pressure"].values))
     assert dt > 0.2 * s.dt_nominal
+
+
+@pytest.mark.slow
+def test_p25_roll_survives_with_air():
+    """Density ratio 829 in the violent roll (_violent_roll_survives): riemann, dp 5 mm, coefsound 20."""
+    _violent_roll_survives("riemann", 0.005, two_phase="riemann", coefh_two_phase=None, coefsound_two_phase=20.0)
+
+
+@pytest.mark.slow
+def test_p25_roll_survives_with_air_mokos():
+    """The faithful model (Table 6 constants: c_W 46.5, c_A 343 m/s, X, cohesion; eqs. 10, 13) in the same roll at
+    dp 10 mm (110 water and 450 air particles: a stability check, not an accuracy one), because its dt (CFL h / c_A)
+    is 7x riemann's. 2026-12-22 on the shared 2-core box: passed, 321,856 steps in 606 s, final dt 7.80 us
+    (nominal 7.83), water 996.8-999.8, air 1.209-1.229 kg/m^3, no isolated air."""
+    _violent_roll_survives("mokos", 0.01, two_phase="mokos")
 
 
 # ------------------------------------------------------------------------------------------------ GPU
