@@ -99,7 +99,8 @@ def test_bad_sph_batches_are_refused_at_parse_time(tmp_path, batches, message):
 
 
 def test_paper_sph_batches_cover_the_2d_sph_runs_once():
-    """The paper campaign's batches: the four coarse 2D dp runs, and every 0.8 mm 2D SPH run."""
+    """The paper campaign's batches: the four coarse 2D dp runs; every 0.8 mm 2D SPH run, the faithful two-phase
+    model's (dt 7x smaller) in a batch of their own."""
     import yaml
 
     from sloshing.campaign import check_sph_batches
@@ -109,7 +110,9 @@ def test_paper_sph_batches_cover_the_2d_sph_runs_once():
     assert b["gpu-2d-coarse"] == ["p25-sway-sph2d-4.0mm", "p25-sway-sph2d-3.2mm", "p25-sway-sph2d-2.4mm", "p25-sway-sph2d-1.6mm",
                                   "p25-sway-sph2d-1.6mm-air"]
     fine_2d = {r for r, s in camp["runs"].items() if s["solver"] == "sph" and s["dim"] == 2 and s["resolution_m"] == 0.0008}
-    assert set(b["gpu-2d-fine"]) == fine_2d and len(fine_2d) == 9      # eight single-phase, one two-phase
+    mokos = {r for r in fine_2d if camp["runs"][r].get("options", {}).get("two_phase") == "mokos"}
+    assert set(b["gpu-2d-fine"]) == fine_2d - mokos and len(fine_2d - mokos) == 12   # 8 single-phase, 4 riemann
+    assert set(b["gpu-2d-mokos"]) == mokos and len(mokos) == 4                        # one per paper scene
 
 
 _SERIES_RUNS = ("      a: {solver: openfoam, scene: p25-rest, dim: 2, resolution_m: 0.006, end_time_s: 1.0}\n"

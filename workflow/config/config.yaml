@@ -96,15 +96,24 @@ campaigns:
       # Table 6's coefh 0.95 / coefsound 65; the like-for-like candidate for the two-phase VOF reference
       p25-sway-sph2d-1.6mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, options: {phases: 2, two_phase: riemann}}
       p25-sway-sph2d-0.8mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
+      p25-roll-sph2d-0.8mm-air: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
+      p50-sway-sph2d-0.8mm-air: {solver: sph, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
+      p50-roll-sph2d-0.8mm-air: {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
+      # the paper's own two-phase model (mokos, Table 6: c_A = 343 m/s, dt 0.63 us at dp 0.8 mm, 5.6e7 steps for 35 s;
+      # docs/TWO_PHASE.md Sec. 4.2 estimates 2.6-3.9 h each on one H100, against the paper's 81 h for 30 s)
+      p25-sway-sph2d-0.8mm-mokos: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: mokos}}
+      p25-roll-sph2d-0.8mm-mokos: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: mokos}}
+      p50-sway-sph2d-0.8mm-mokos: {solver: sph, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: mokos}}
+      p50-roll-sph2d-0.8mm-mokos: {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: mokos}}
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
-         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-2mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph3d-1.6mm]}
+         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-2mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph2d-0.8mm-mokos, p25-sway-sph3d-1.6mm]}
       - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
-         candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]}
+         candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p25-roll-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-mokos]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
-         candidates: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-2mm, p50-sway-sph2d-0.8mm]}
+         candidates: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-2mm, p50-sway-sph2d-0.8mm, p50-sway-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-mokos]}
       - {name: p50-roll, reference: p50-roll-of-3mm, window_s: [15.0, 35.0],
-         candidates: [p50-roll-of-6mm, p50-roll-of-4mm, p50-roll-of-2mm, p50-roll-sph2d-0.8mm]}
+         candidates: [p50-roll-of-6mm, p50-roll-of-4mm, p50-roll-of-2mm, p50-roll-sph2d-0.8mm, p50-roll-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-mokos]}
     # one series per reference, its finest run the reference: 6/4/3 mm (r = 1.5, 1.33)
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
@@ -118,7 +127,9 @@ campaigns:
       gpu-2d-fine:
         [p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40,
          p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm,
-         p25-sway-sph2d-0.8mm-air]
+         p25-sway-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-air]
+      gpu-2d-mokos: [p25-sway-sph2d-0.8mm-mokos, p25-roll-sph2d-0.8mm-mokos, p50-sway-sph2d-0.8mm-mokos,
+                     p50-roll-sph2d-0.8mm-mokos]
 
   gap:
     description: "What moves the SPH error at P1, one factor at a time (issue #14 item 3), on 2 CPU cores in about an hour: p25 sway 1.08 Hz from a 0.5 s settle to 18 s, the 7.5 s at full amplitude after the 10 s ramp; SPH 2D at dp 5 mm (coefsound 20, the quick campaign's) with one setting changed per run (sound speed, artificial viscosity, delta-SPH form, gauge offset; resolution, mDBC walls and air are listed below, not measured yet), against interFoam at 6/4/3 mm (its own GCI band)."
