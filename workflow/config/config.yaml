@@ -31,40 +31,38 @@ campaigns:
       sway: [sway-of-6mm, sway-of-4mm, sway-of-3mm]
 
   reference:
-    description: "The interFoam references of the paper campaign on the 2-core box (issue #13): 35 s of the 25 % sway, 50 % sway and 25 % roll 8.66 deg at 6, 4 and 3 mm on the default hybrid mesh, each scene's 3 mm run with its GCI error bar; a stability table and the meshes' cost against their distance from 3 mm."
+    description: "The interFoam references of the paper campaign on the 2-core box (issue #13): 35 s of the 25 % and 50 % sway at 6, 4 and 3 mm on the default hybrid mesh, each 3 mm run with its GCI error bar; a stability table and the meshes' cost against their distance from 3 mm."
     # a diverged run is recorded (status.json), not lost: the stability table says where it stopped
     on_divergence: record
-    # measured 2026-12-22 on one shared core: the p25 sway at 6/4/3 mm in 66, 221 and 679 s; the rolls cost ~2.5x
-    # (hard campaign: 4 mm in 1126 s). The 50 % roll (4 mm in 1822 s, 3 mm ~1.3 core-h) is in the paper
-    # campaign's series only, to run where more cores are
+    # measured 2026-12-22 on one shared core: the p25 sway at 6/4/3 mm in 66, 221 and 679 s. The 8.66 deg rolls are
+    # in the paper campaign's series only: the p25 roll at 3 mm crawled at t = 15.7 s (deltaT 1.8e-4 -> 2.4e-5 s, a
+    # Courant limit from a ~60 m/s air velocity, no divergence; 2026-12-22, TIMINGS Run I) and would need hours more
     runs: &reference_runs
       p25-sway-of-6mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
       p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
-      p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006}
-      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
-      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
       p50-sway-of-6mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.006}
       p50-sway-of-4mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.004}
       p50-sway-of-3mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.003}
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0], candidates: [p25-sway-of-6mm, p25-sway-of-4mm]}
-      - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0], candidates: [p25-roll-of-6mm, p25-roll-of-4mm]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0], candidates: [p50-sway-of-6mm, p50-sway-of-4mm]}
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
-      p25-roll: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-3mm]
       p50-sway: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-3mm]
 
   paper:
     description: "The paper's runs (Trimulyono et al. 2019): 30 s of motion after 5 s settling; SPH on a GPU."
     runs:
-      # interFoam: the reference campaign's 6/4/3 mm runs (the merge key) and the 50 % roll's series, default hybrid
+      # interFoam: the reference campaign's 6/4/3 mm runs (the merge key) and the rolls' series, default hybrid
       # layout (openfoam_cases/TIMINGS.md, Run H). The references are 3 mm with a 6/4/3 mm series each (r = 1.5 and
       # 1.33; Celik et al. 2008 ask r > 1.3) for their GCI error bar. The 2 mm runs stay as candidates, a check of
       # that bar (inside it or not) where a cluster runs them (~3.4x a 3 mm run per step count and cell count);
       # none has run 35 s on the hybrid mesh yet (on the older rows layout the p25 sway at 2 mm collapsed at 23.6 s)
       <<: *reference_runs
+      p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006}
+      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
+      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
       p50-roll-of-6mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.006}
       p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
       p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003}
