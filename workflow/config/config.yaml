@@ -35,8 +35,9 @@ campaigns:
     # a diverged run is recorded (status.json), not lost: the stability table says where it stopped
     on_divergence: record
     # measured 2026-12-22 on one shared core: the p25 sway at 6/4/3 mm in 66, 221 and 679 s. The 8.66 deg rolls are
-    # in the paper campaign's series only: the p25 roll at 3 mm crawled at t = 15.7 s (deltaT 1.8e-4 -> 2.4e-5 s, a
-    # Courant limit from a ~60 m/s air velocity, no divergence; 2026-12-22, TIMINGS Run I) and would need hours more
+    # in the paper campaign's series only: the p25 roll at 3 mm, sharing a core with five jobs, reached 15.85 s in
+    # 38 min, its deltaT down from 1.7e-4 to 8e-6 s after 15.6 s (a Courant limit set by a fast air jet; the 4 mm
+    # run's dips at 16.5-20 s recovered by themselves, TIMINGS Run H) and was stopped for time (TIMINGS Run I)
     runs: &reference_runs
       p25-sway-of-6mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006}
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
