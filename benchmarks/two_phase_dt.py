@@ -14,14 +14,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 import time
 
 import warp as wp
 
 import sph
+from sloshing.probes import git_commit
 
 WARMUP_FRACTION = 0.1
 
@@ -44,15 +43,6 @@ def one(scene: str, dim: int, dp: float, end: float, device: str, **kw) -> dict:
                 wall_per_sim_s=timed_wall / max(s.time_now() - WARMUP_FRACTION * end, 1e-12),
                 rate=s.n * timed_steps / timed_wall, fluid_rate=s.n_fluid * timed_steps / timed_wall,
                 isolated=s.air_isolated_count())
-
-
-def _commit() -> str:
-    if os.environ.get("SLOSHING_GIT_COMMIT"):
-        return os.environ["SLOSHING_GIT_COMMIT"]
-    try:
-        return subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def main(argv=None) -> int:
@@ -93,7 +83,7 @@ def main(argv=None) -> int:
         if a.out:   # rewritten after each model, so a run cut short keeps what it measured
             with open(a.out, "w") as f:
                 json.dump(dict(benchmark="two_phase_dt", scene=a.scene, dim=a.dim, dp_m=a.dp, device=a.device,
-                               card=card, commit=_commit(), warmup_fraction=WARMUP_FRACTION,
+                               card=card, commit=git_commit(), warmup_fraction=WARMUP_FRACTION,
                                complete=len(rows) == len(chosen), runs=rows), f, indent=1)
     return 0
 
