@@ -11,7 +11,17 @@ import json
 import os
 import statistics
 
-STAGES = ("interact (with dt bound)", "list_rebuild (HashGrid.build + build_lists)")
+STAGES = ("interact (with dt bound)", "list_rebuild")
+OLD_NAMES = {"list_rebuild": ("list_rebuild (cell list + build_lists)", "list_rebuild (HashGrid.build + build_lists)")}
+
+
+def stage(r: dict, name: str) -> float:
+    """One stage's microseconds of a profile row, under its current or an earlier name (wp.HashGrid until
+    2026-12-22, sph/cells.py since)."""
+    for key in (name, *OLD_NAMES.get(name, ())):
+        if key in r["stage_us"]:
+            return r["stage_us"][key]
+    raise KeyError(f"profile row has no stage {name!r}: {sorted(r['stage_us'])}")
 
 
 def main():
@@ -39,7 +49,7 @@ def main():
             sps = [r["steps_per_s"] for r in rs]
             case[tree] = dict(particles=rs[0]["particles"], fluid=rs[0]["fluid"], steps_per_s=sps,
                               particle_steps_per_s=statistics.mean(r["particle_steps_per_s"] for r in rs),
-                              stage_us={s: statistics.mean(r["stage_us"][s] for r in rs) for s in STAGES},
+                              stage_us={s: statistics.mean(stage(r, s) for r in rs) for s in STAGES},
                               solver_version=rs[0].get("solver_version", "0.1.0"))
             c = case[tree]
             print(f"| {dim} | {tree} | {c['particles']:,} | {' / '.join(f'{v:g}' for v in sps)} | "

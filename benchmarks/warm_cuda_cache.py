@@ -20,7 +20,7 @@ import time
 
 import warp as wp
 
-MODULES = ("sph.integrator", "sph.neighbours", "sph.boundary", "sph.gauges")
+MODULES = ("sph.integrator", "sph.neighbours", "sph.cells", "sph.boundary", "sph.gauges")
 DEFAULT_BLOCK_DIM = 256     # Warp's default for wp.launch
 
 

@@ -2,7 +2,7 @@
 Trimulyono, Hashimoto & Matsuda (2019), doi:10.3390/jmse7080247.
 
 Modules: kernels (eq. 8), eos (eq. 12), physics (eqs. 9, 11, 18-20), integrator (eqs. 14-17),
-neighbours (Verlet lists on wp.HashGrid), motion (rigid tank motion on device), gauges,
+neighbours (Verlet lists on the solver's own cell list, sph/cells.py), motion (rigid tank motion on device), gauges,
 geometry (particles), model (Model/State), solver, api (sph.run), cli.
 """
 from .api import make_solver, run, to_dataset

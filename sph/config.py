@@ -102,7 +102,7 @@ class Tuning:
     nbr_layout: Literal["auto", "rows", "columns"] = "auto"
     """list layout: 'columns' = entry k of i at [k, i], 'rows' = [i, k]; auto: columns for one lane"""
     grid_cell_factor: float = 1.0
-    """hash-grid cell = factor x list radius [-]"""
+    """cell-list cell = factor x list radius [-]"""
     steps_per_graph: int = 100
     """CUDA: steps captured per graph launch"""
 

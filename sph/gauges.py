@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import warp as wp
 
+from .cells import CellGrid, cell_range, cell_slots
 from .eos import Material
 from .kernels import wendland_w
 from .model import Clock, Params, Particles
@@ -42,20 +43,26 @@ def sample_due(prm: Params, k: int, t: wp.float64):
 
 
 @wp.func
-def water_fraction(prm: Params, mats: wp.array(dtype=Material), grid: wp.uint64, gp: wp.vec3, P: Particles):
+def water_fraction(prm: Params, mats: wp.array(dtype=Material), G: CellGrid, gp: wp.vec3, P: Particles):
     """f = sum_b W(|g - r_b|, h) m_b/rho_b over water particles b (material 0) [-] (module doc)."""
     h = prm.h
     f = float(0.0)
-    for j in wp.hash_grid_query(grid, gp, prm.r_list):
-        if P.kind[j] == 0 and P.mat[j] == 0:
-            r = wp.length(gp - P.pos[j])
-            if r < 2.0 * h:
-                f += wendland_w(r / h, prm.ad) * mats[0].mass / P.rho[j]
+    c_lo, c_hi = cell_range(G, gp, prm.r_list)
+    for cz in range(c_lo[2], c_hi[2] + 1):
+        for cy in range(c_lo[1], c_hi[1] + 1):
+            for cx in range(c_lo[0], c_hi[0] + 1):
+                s0, s1 = cell_slots(G, cx, cy, cz)
+                for s in range(s0, s1):
+                    j = G.ids[s]
+                    if P.kind[j] == 0 and P.mat[j] == 0:
+                        r = wp.length(gp - P.pos[j])
+                        if r < 2.0 * h:
+                            f += wendland_w(r / h, prm.ad) * mats[0].mass / P.rho[j]
     return f
 
 
 @wp.kernel
-def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, grid: wp.uint64,
+def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: CellGrid,
                   gauge_ref: wp.array(dtype=wp.vec3), P: Particles, C: Clock, gauge_next: wp.array(dtype=int),
                   buf: wp.array2d(dtype=float), n_gauges: int, wave_ref: wp.array(dtype=wp.vec3),
                   wave_next: wp.array(dtype=int), wave_frac: wp.array(dtype=float)):
@@ -68,7 +75,7 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, grid:
         if sample_due(prm, kw, t):
             i = g - n_gauges
             q = motion_sample_q(mo, t)
-            wave_frac[i] = water_fraction(prm, mats, grid, rigid_pos(wave_ref[i], q, mo.axis_z), P)
+            wave_frac[i] = water_fraction(prm, mats, G, rigid_pos(wave_ref[i], q, mo.axis_z), P)
         return
     k = gauge_next[g]
     if not sample_due(prm, k, t):
@@ -78,15 +85,21 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, grid:
     h = prm.h
     num = float(0.0)
     den = float(0.0)
-    for j in wp.hash_grid_query(grid, gp, prm.r_list):
-        if P.kind[j] == 0:
-            d = gp - P.pos[j]
-            r = wp.length(d)
-            if r < 2.0 * h:
-                mat = mats[P.mat[j]]
-                w = wendland_w(r / h, prm.ad) * mat.mass / P.rho[j]
-                num += w * (P.prs[j] - mat.background)
-                den += w
+    c_lo, c_hi = cell_range(G, gp, prm.r_list)
+    for cz in range(c_lo[2], c_hi[2] + 1):
+        for cy in range(c_lo[1], c_hi[1] + 1):
+            for cx in range(c_lo[0], c_hi[0] + 1):
+                s0, s1 = cell_slots(G, cx, cy, cz)
+                for s in range(s0, s1):
+                    j = G.ids[s]
+                    if P.kind[j] == 0:
+                        d = gp - P.pos[j]
+                        r = wp.length(d)
+                        if r < 2.0 * h:
+                            mat = mats[P.mat[j]]
+                            w = wendland_w(r / h, prm.ad) * mat.mass / P.rho[j]
+                            num += w * (P.prs[j] - mat.background)
+                            den += w
     p = float(0.0)
     if den >= prm.gauge_min_ksum:
         p = num / den

@@ -10,7 +10,7 @@ Kernels take a handful of structs instead of dozens of arrays (the Model/State s
 
 Layout choice: positions and velocities are always `wp.vec3`, also in 2D, where the model lives in the
 x-z plane and y == 0 for every particle (gravity, tank motion and all forces have no y component, so y
-stays exactly 0). One code path and one set of compiled kernels for both dims; wp.HashGrid needs vec3
+stays exactly 0). One code path and one set of compiled kernels for both dims; the cell list (sph/cells.py) takes vec3
 points anyway. The dimension enters only through runtime constants (alpha_D, h = coefh sqrt(dim) dp).
 
 A particle's kind (fluid / boundary) is the field ``Particles.kind``; its material is ``Particles.mat``,

@@ -1,4 +1,4 @@
-"""Neighbour search: Verlet lists built from a wp.HashGrid, and a brute-force reference.
+"""Neighbour search: Verlet lists built from the solver's cell list (sph/cells.py), and a brute-force reference.
 
 The list of particle i holds every j != i with |r_i - r_j| < r_list = 2h + skin at build time (wall
 particles keep fluid neighbours only, since DBC wall particles interact with fluid only). Fluid
@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
+from .cells import CellGrid, cell_range, cell_slots
 from .model import ERR_NBR_OVERFLOW, Clock, Lists, Params, Particles, raise_error
 
 
@@ -54,11 +55,11 @@ def list_entry(prm: Params, L: Lists, i: int, k: int, n_fluid_i: int):
 
 
 @wp.kernel
-def build_lists(prm: Params, grid: wp.uint64, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, C: Clock):
-    """Lists of all particles from the hash grid, for the positions `pos` (Particles.pos, or the positions
-    of the last build when a restart rebuilds them exactly); records the build positions."""
+def build_lists(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, C: Clock):
+    """Lists of all particles from the cell list (sph/cells.py), for the positions `pos` (Particles.pos, or the
+    positions of the last build when a restart rebuilds them exactly); records the build positions."""
     tid = wp.tid()
-    i = wp.hash_grid_point_id(grid, tid)     # visit particles in cell order (coherent queries)
+    i = G.ids[tid]                            # visit particles in cell order (coherent queries)
     p = pos[i]
     bound_i = P.kind[i] != 0
     r2max = prm.r_list * prm.r_list
@@ -66,21 +67,27 @@ def build_lists(prm: Params, grid: wp.uint64, pos: wp.array(dtype=wp.vec3), P: P
     nb = int(0)
     over = int(0)
     aside_i = P.kind[i] == 2                  # KIND_ASIDE (integrator.py): in no list
-    for j in wp.hash_grid_query(grid, p, prm.r_list):
-        if j != i and not aside_i and P.kind[j] != 2:
-            bound_j = P.kind[j] != 0
-            if not (bound_i and bound_j):
-                d = p - pos[j]
-                if wp.dot(d, d) < r2max:
-                    if nf + nb < prm.max_nbr:
-                        if bound_j:
-                            nbr_put(prm, L, i, prm.max_nbr - 1 - nb, j)
-                            nb += 1
-                        else:
-                            nbr_put(prm, L, i, nf, j)
-                            nf += 1
-                    else:
-                        over = 1
+    c_lo, c_hi = cell_range(G, p, prm.r_list)
+    for cz in range(c_lo[2], c_hi[2] + 1):
+        for cy in range(c_lo[1], c_hi[1] + 1):
+            for cx in range(c_lo[0], c_hi[0] + 1):
+                s0, s1 = cell_slots(G, cx, cy, cz)
+                for s in range(s0, s1):
+                    j = G.ids[s]
+                    if j != i and not aside_i and P.kind[j] != 2:
+                        bound_j = P.kind[j] != 0
+                        if not (bound_i and bound_j):
+                            d = p - pos[j]
+                            if wp.dot(d, d) < r2max:
+                                if nf + nb < prm.max_nbr:
+                                    if bound_j:
+                                        nbr_put(prm, L, i, prm.max_nbr - 1 - nb, j)
+                                        nb += 1
+                                    else:
+                                        nbr_put(prm, L, i, nf, j)
+                                        nf += 1
+                                else:
+                                    over = 1
     L.n_fluid[i] = nf
     L.n_bound[i] = nb
     L.pos_build[i] = p
@@ -116,9 +123,9 @@ def lists_to_pairs(nbr: np.ndarray, n_fluid: np.ndarray, n_bound: np.ndarray, tr
 
 
 @wp.kernel
-def cell_order(grid: wp.uint64, perm: wp.array(dtype=int)):
+def cell_order(G: CellGrid, perm: wp.array(dtype=int)):
     tid = wp.tid()
-    perm[tid] = wp.hash_grid_point_id(grid, tid)
+    perm[tid] = G.ids[tid]
 
 
 @wp.kernel

@@ -1,5 +1,5 @@
 """sph batch (issue #15 item 3): several runs side by side on one device, each writing the probe file it writes
-alone. CPU here (the CUDA streams path is measured by benchmarks/batch_speed.py on a GPU)."""
+alone. CPU here; the CUDA streams path in the gpu-marked test (and its speed in benchmarks/batch_speed.py)."""
 from __future__ import annotations
 
 import re
@@ -8,6 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+
+import warp as wp
 
 import sph
 from sph.batch import BatchJob, run_batch
@@ -18,10 +20,10 @@ from tests.cli_helpers import run_main
 SWAY, SWAY50 = "p25-sway-1.08hz-6.52mm", "p50-sway-1.34hz-6.52mm"
 
 
-def _jobs():
-    return [BatchJob("a", SWAY, RunConfig.flat(dim=2, dp=0.01, end_time=0.25, coefsound=20, device="cpu")),
+def _jobs(device="cpu", **kw):
+    return [BatchJob("a", SWAY, RunConfig.flat(dim=2, dp=0.01, end_time=0.25, coefsound=20, device=device, **kw)),
             BatchJob("b", SWAY50, RunConfig.flat(dim=2, dp=0.012, end_time=0.15, coefsound=20, sort_every=50,
-                                                 device="cpu"))]
+                                                 device=device, **kw))]
 
 
 def test_batch_answers_are_the_solo_answers():
@@ -34,6 +36,24 @@ def test_batch_answers_are_the_solo_answers():
         assert int(r.dataset.attrs["n_steps"]) == int(solo.attrs["n_steps"])
         np.testing.assert_array_equal(r.dataset["pressure"].values, solo["pressure"].values)
         assert r.dataset.attrs["batch_runs"] == 2 and "batch_runs" not in solo.attrs
+
+
+@pytest.mark.gpu
+@pytest.mark.skipif(wp.get_cuda_device_count() == 0, reason="no CUDA device")
+def test_batch_answers_are_the_solo_answers_on_cuda():
+    """The same on CUDA, where each run has its own stream and replays its own CUDA graphs concurrently with the
+    others: two runs of different particle counts (and a third, two-phase), each bit for bit its solo answer.
+    With wp.HashGrid the graphs of one process shared one grid descriptor and one sort scratch (sph/cells.py):
+    batched runs blew up or hit an illegal memory access on an H100 while each alone was fine."""
+    jobs = _jobs("cuda:0", steps_per_graph=50) + [
+        BatchJob("c", SWAY, RunConfig.flat(dim=2, dp=0.01, end_time=0.05, phases=2, two_phase="riemann",
+                                           device="cuda:0", steps_per_graph=50))]
+    results = run_batch(jobs)
+    assert [r.error for r in results] == [None, None, None]
+    for r in results:
+        solo = sph.run(r.job.scene, r.job.config)
+        assert int(r.dataset.attrs["n_steps"]) == int(solo.attrs["n_steps"])
+        np.testing.assert_array_equal(r.dataset["pressure"].values, solo["pressure"].values)
 
 
 def _batch_file(d: Path, runs: str, defaults="{device: cpu, dim: 2, coefsound: 20}") -> Path:
