@@ -171,6 +171,9 @@ twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if th
     timeout ${PYTEST_TIMEOUT:-120} python3 -m pytest -q -p no:cacheprovider -m gpu tests/test_sph_two_phase.py \
         tests/test_sph_batch.py 2>&1 | tail -5 | tee $OUT/pytest_gpu.log
   else echo "no pytest on this machine"; fi
+  # CPU = CUDA for both models (this Warp has no CPU compiler): the CUDA side here, compare at home with
+  #   python benchmarks/device_compare.py run cpu cpu_<model>.npz 4 <steps> <model>; ... compare cpu_<model>.npz dev_tp_<model>.npz
+  for m in riemann mokos; do timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_tp_$m.npz 4 100 $m 2>&1 | f | tail -2; done
   timeout ${TP2D_TIMEOUT:-120} python3 benchmarks/two_phase_dt.py --device cuda --dp 0.005 --end 1.0 --mokos-end 0.05 \
       --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
   timeout ${TP3D_TIMEOUT:-150} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \

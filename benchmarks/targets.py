@@ -42,7 +42,8 @@ def best_3d(paths: list[str]) -> dict | None:
                 raw = row
     pss = float(r["particle_steps_per_s"])
     return {"device": r["device"], "particles": int(r["particles"]), "fluid": raw.get("fluid"),
-            "particle_steps_per_s": pss, "after_sim_s": raw.get("sim_time_s"), "case": r["case"],
+            "particle_steps_per_s": pss, "after_sim_s": raw.get("sim_time_s"),
+            "case": r["case"] if isinstance(r["case"], str) else raw.get("case", "box at rest"),
             "target_particle_steps_per_s": TARGET_3D_PARTICLE_STEPS_PER_S,
             "met": bool(pss >= TARGET_3D_PARTICLE_STEPS_PER_S), "source": r["source"]}
 

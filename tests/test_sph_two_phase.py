@@ -122,7 +122,8 @@ def test_air_density_from_pressure():
 def _two_phase_box(**kw):
     a = 0.05
     case = sph.box_case("box2", width=4 * a, height=2 * a, fluid_width=4 * a, fluid_height=a)
-    cfg = sph.RunConfig.flat(dim=2, dp=a / 10, device="cpu", progress=False, sort_every=0, phases=2,
+    kw = {"device": "cpu", **kw}
+    cfg = sph.RunConfig.flat(dim=2, dp=a / 10, progress=False, sort_every=0, phases=2,
                              coefh_two_phase=None, coefsound_two_phase=20.0, **kw)
     return case, sph.Solver(case, cfg)
 
