@@ -4,6 +4,8 @@
 ``python -m sloshing check <scene> [--end-time S]``  validate a scene as a run would (one-line error, exit 2)
 ``python -m sloshing motion <scene> -o motion.csv [--dt 0.001]``
 ``python -m sloshing metrics <candidate.nc> <reference.nc> --t-start S --t-end S [--period S] [--clip]``
+``python -m sloshing plot <a.nc> [<b.nc> ...] --out fig.png [--names A B] [--reference A] [--window S E]
+[--xlim S E] [--probes P1 P2]``  pressure (and wave-probe) histories of probe files, overlaid
 """
 
 from __future__ import annotations
@@ -87,6 +89,34 @@ def check(name_or_path: str, end_time_s: float | None = None) -> None:
     print(f"OK: {s.name} passes every scene check a solver run makes")
 
 
+def plot(files: list[str], out: str, names: list[str] | None = None, reference: str | None = None,
+         window: list[float] | None = None, xlim: list[float] | None = None, probes_: list[str] | None = None) -> None:
+    """``python -m sloshing plot``: every input checked (names unique and one per file, the reference among them,
+    the figure's suffix, the files readable as the probe contract) before the figure is drawn; the PNG is written
+    whole or not at all (``sloshing.outputs.replacing``)."""
+    from pathlib import Path
+
+    from sloshing import outputs, plots, probes
+
+    names = names or [Path(f).name for f in files]
+    if len(names) != len(files):
+        raise ValueError(f"--names gives {len(names)} names for {len(files)} files")
+    if len(set(names)) != len(names):
+        raise ValueError(f"names must be unique: {' '.join(names)}")
+    if reference is not None and reference not in names:
+        raise ValueError(f"--reference {reference!r} is none of the names: {' '.join(names)}")
+    if Path(out).suffix.lower() != ".png":
+        raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
+    for span, flag in ((window, "--window"), (xlim, "--xlim")):
+        if span is not None and not span[0] < span[1]:
+            raise ValueError(f"{flag} {span[0]:g} {span[1]:g}: the start must be before the end")
+    outputs.check_target(out)
+    datasets = {n: probes.open(f) for n, f in zip(names, files)}
+    plots.pressure_overlay(datasets, out, tuple(window) if window else None, reference,     # written atomically
+                           tuple(xlim) if xlim else None, probes_)
+    print(f"wrote {out}")
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m sloshing", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -107,6 +137,14 @@ def main(argv: list[str] | None = None) -> int:
     k.add_argument("--period", type=float, default=None, help="excitation period (s); default: the scene's")
     k.add_argument("--clip", action="store_true",
                    help="cut the window to the span both files cover (default: refuse a window outside the data)")
+    o = sub.add_parser("plot", help="pressure (and wave-probe) histories of probe files, overlaid")
+    o.add_argument("files", nargs="+", help="probe NetCDF files (sloshing.probes contract)")
+    o.add_argument("--out", required=True, help="figure (PNG)")
+    o.add_argument("--names", nargs="+", default=None, help="legend names, one per file (default: the file names)")
+    o.add_argument("--reference", default=None, help="the name drawn as the reference (black)")
+    o.add_argument("--window", type=float, nargs=2, default=None, metavar=("S", "E"), help="shade a metric window (s)")
+    o.add_argument("--xlim", type=float, nargs=2, default=None, metavar=("S", "E"), help="time axis span (s)")
+    o.add_argument("--probes", nargs="+", default=None, help="only these pressure probes (default: all)")
     args = p.parse_args(argv)
 
     with one_line_errors():
@@ -123,6 +161,8 @@ def main(argv: list[str] | None = None) -> int:
 
             outputs.check_target(args.out)  # before the work
             motion.series(scene.load(args.scene), dt_s=args.dt).to_csv(args.out)
+        elif args.cmd == "plot":
+            plot(args.files, args.out, args.names, args.reference, args.window, args.xlim, args.probes)
         elif args.cmd == "metrics":
             from sloshing import campaign, probes
 

@@ -60,12 +60,18 @@ def section(scene: Scene, path: str | Path) -> Path:
 
 
 def pressure_overlay(datasets: dict[str, xr.Dataset], path: str | Path, window_s: tuple[float, float] | None = None,
-                     reference: str | None = None) -> Path:
-    """Hydrodynamic pressure histories of several runs, one panel per probe; below them the wave-probe
-    elevation ``elevation_m`` (mm, NaN gaps: dry or full line), one panel per wave probe, for the runs
-    whose files carry it (``sloshing.probes`` contract version 3)."""
+                     reference: str | None = None, xlim_s: tuple[float, float] | None = None,
+                     probes: list[str] | None = None) -> Path:
+    """Hydrodynamic pressure histories of several runs, one panel per probe (``probes``: only these); below them
+    the wave-probe elevation ``elevation_m`` (mm, NaN gaps: dry or full line), one panel per wave probe, for the
+    runs whose files carry it (``sloshing.probes`` contract version 3). ``xlim_s``: the time axis' span (s)."""
     first = next(iter(datasets.values()))
-    probes = list(first["probe"].values)
+    if probes is None:
+        probes = list(first["probe"].values)
+    else:
+        missing = [pr for pr in probes if pr not in first["probe"].values]
+        if missing:
+            raise ValueError(f"no probe {', '.join(missing)} in the first file (it has {', '.join(map(str, first['probe'].values))})")
     waves = list(dict.fromkeys(str(w) for ds in datasets.values() if "elevation_m" in ds.data_vars
                                for w in ds["wave_probe"].values))
     rows = [("p", pr) for pr in probes] + [("eta", w) for w in waves]
@@ -89,6 +95,8 @@ def pressure_overlay(datasets: dict[str, xr.Dataset], path: str | Path, window_s
         ax.grid(alpha=0.3)
         if window_s is not None:
             ax.axvspan(*window_s, color="#ffe082", alpha=0.25, lw=0)
+        if xlim_s is not None:
+            ax.set_xlim(*xlim_s)
     axes[-1, 0].set_xlabel("time (s)")
     axes[0, 0].legend(fontsize=7, loc="upper left", ncol=2)
     axes[0, 0].set_title("hydrodynamic pressure (total minus calm-tank pressure)"

@@ -77,6 +77,7 @@ def _under_file(tmp_path):
 
 
 M = ["metrics"]
+P = ["plot"]
 # (id, argv builder: tmp_path -> list[str], exit status, message substring, already fine before #10)
 CASES = [
     # --- metrics: windows and periods (#10 item 2)
@@ -158,6 +159,21 @@ CASES = [
     ("motion-dt-nan", lambda d: ["motion", SCENE, "-o", f"{d}/m.csv", "--dt", "nan"], 2, "sampling step must be a positive", False),
     ("motion-ok", lambda d: ["motion", "p25-rest", "-o", f"{d}/m.csv"], 0, "", True),
     ("motion-ok-new-directory", lambda d: ["motion", "p25-rest", "-o", f"{d}/sub/m.csv"], 0, "", False),
+    # --- plot: every input checked before the figure is drawn; a refused call writes no file
+    ("plot-ok", lambda d: P + [f"{d}/ref.nc", f"{d}/short.nc", "--names", "ref", "c", "--reference", "ref", "--window",
+                              "0.5", "1.5", "--xlim", "0", "2", "--probes", "P1", "--out", f"{d}/fig.png"], 0, "wrote", False),
+    ("plot-names-count", lambda d: P + [f"{d}/ref.nc", "--names", "a", "b", "--out", f"{d}/fig.png"], 2,
+     "gives 2 names for 1 files", False),
+    ("plot-names-repeated", lambda d: P + [f"{d}/ref.nc", f"{d}/short.nc", "--names", "a", "a", "--out", f"{d}/fig.png"],
+     2, "names must be unique", False),
+    ("plot-reference-unknown", lambda d: P + [f"{d}/ref.nc", "--reference", "x", "--out", f"{d}/fig.png"], 2,
+     "is none of the names", False),
+    ("plot-not-png", lambda d: P + [f"{d}/ref.nc", "--out", f"{d}/fig.pdf"], 2, "must end in .png", False),
+    ("plot-window-reversed", lambda d: P + [f"{d}/ref.nc", "--window", "2", "1", "--out", f"{d}/fig.png"], 2,
+     "the start must be before the end", False),
+    ("plot-unknown-probe", lambda d: P + [f"{d}/ref.nc", "--probes", "P9", "--out", f"{d}/fig.png"], 2, "no probe P9", False),
+    ("plot-partial-file", lambda d: P + [f"{d}/part.nc", "--out", f"{d}/fig.png"], 2, "a partial result", False),
+    ("plot-out-directory", lambda d: P + [f"{d}/ref.nc", "--out", str(d)], 2, "must end in .png", False),
 ]
 
 
@@ -169,7 +185,7 @@ def run_cli(argv, capsys):
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
 def test_bad_input_table(case, tmp_path, capsys):
     name, argv_of, status, message, _already_fine = case
-    if name.startswith("metrics"):
+    if name.startswith(("metrics", "plot")):
         _files(tmp_path)
     argv = argv_of(tmp_path)
     capsys.readouterr()
@@ -187,6 +203,9 @@ def test_bad_input_table(case, tmp_path, capsys):
         assert (tmp_path / "full").is_char_device()
     if name.startswith("motion-ok"):
         assert (tmp_path / argv[-1]).is_file()
+    if name.startswith("plot"):
+        assert (tmp_path / "fig.png").is_file() == (status == 0)
+        assert not any(p.name.endswith((".part", ".previous")) for p in tmp_path.rglob("*"))
 
 
 def test_real_process(tmp_path, root):
