@@ -59,6 +59,15 @@ calm free surface. At rest interFoam's ``p`` at a wall face centred at height z 
 ``rho_w g (d - z)`` below the surface (tests: within 2 % of rho g depth; measured at 4 mm
 over 1 s: |p - rho g (d - z)| <= 2.5e-4 Pa at P1, 25 % fill, of 73.44 Pa, and 1.6e-4 Pa at
 50 %) and ``-rho_air g (z - d)`` (about -1.5 Pa at the roof) above it.
+
+The pinned point is in the ullage only while the water stays off the roof. When a wave reaches the roof centre,
+interFoam still pins the wet cell's pressure to ``pRefValue`` and so shifts the whole tank's pressure by minus the
+water's pressure there (2026-12-22, p50 sway at 3 mm: alpha 0.33 at pRefPoint at 16.5 s, water on the roof at
+x = +100 mm with alpha 0.91). The ``pressureLevel`` probes sample ``p`` and ``alpha.water`` at pRefPoint and at
+``LEVEL_FRACTIONS`` of the top cell row's width, every time step; ``probes.level_offset_pa`` takes the level
+from pRefPoint while it is dry (alpha < ``probes.LEVEL_DRY_ALPHA``) and else from the driest of the others
+(its calm air pressure, the same ``pRefValue`` at the same height), and ``run.to_dataset`` adds that offset to
+every gauge, so the gauges keep the ullage at its calm pressure wherever the roof is dry.
 """
 
 from __future__ import annotations
@@ -90,6 +99,8 @@ META_NAME = "openfoam_cases.json"
 GENERATOR = "openfoam_cases"  # the marker in META_NAME that says a directory is ours
 SOLVERS = ("interFoam", "interIsoFoam")
 DECOMPOSITIONS = ("scotch", "hierarchical")
+# the pressure-level probes beside pRefPoint, as fractions of the top cell row's width (module doc)
+LEVEL_FRACTIONS = (0.12, 0.32, 0.68, 0.88)
 
 
 class CaseError(ValueError):
@@ -217,6 +228,7 @@ class CasePlan:
     y_ref_m: float
     p_ref_pa: float
     motion: object  # sloshing.motion.MotionSeries driving the mesh
+    level_points: tuple = ()  # (x, y, z) m: the pressure-level probes in the top cell row, pRefPoint first
     snapshots_s: tuple = ()  # the scene's snapshot instants (s) within the end time, sorted (module docstring)
 
     @property
@@ -257,6 +269,9 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
     # processor boundary there and interFoam then finds pRefPoint "on 2 domains")
     y_ref = float(-scene.tank.length_m / 2 + (mp.ny // 2 + 0.5) * scene.tank.length_m / mp.ny) if s.dim == 3 else 0.0
     p_ref = scene.air.density_kg_m3 * float(scene.gravity_m_s2) * (d - z_ref)
+    # the pressure-level probes: pRefPoint, then points across the same (top) cell row (module doc, "Pressure reference")
+    level_points = ((x_ref, y_ref, z_ref),) + tuple(
+        (float(xl_ref + f * (xr_ref - xl_ref)), y_ref, z_ref) for f in LEVEL_FRACTIONS)
     ms = motion if motion is not None else omotion.motion_series(scene, end, dt_s=s.motion_dt_s)
     if abs(float(ms.axis_z_m) - float(scene.roll_axis_z_m)) > 1e-9:
         raise CaseError(f"motion series roll axis z={ms.axis_z_m} m differs from the scene's {scene.roll_axis_z_m} m")
@@ -269,7 +284,7 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
         gauge_points=tuple((g.x_m, g.y_m if s.dim == 3 else 0.0, g.z_m) for g in scene.gauges),
         elevation=_elevation_columns(poly, mp) if s.elevation_probes else {},
         wave_lines=wave_lines(scene, poly, mp, y_ref),
-        z_ref_m=z_ref, x_ref_m=x_ref, y_ref_m=y_ref, p_ref_pa=p_ref, motion=ms,
+        z_ref_m=z_ref, x_ref_m=x_ref, y_ref_m=y_ref, p_ref_pa=p_ref, motion=ms, level_points=level_points,
         snapshots_s=tuple(sorted({t for t in snaps if t <= end * (1 + 1e-12)})),  # later ones: never reached
     )
 
@@ -298,6 +313,16 @@ def _function_objects(cp: CasePlan) -> dict:
             "writeInterval": 1,
         }
     }
+    if cp.level_points:
+        functions["pressureLevel"] = {      # module doc, "Pressure reference"
+            "type": "probes",
+            "libs": ['"libsampling.so"'],
+            "fixedLocations": False,
+            "fields": ["p", "alpha.water"],
+            "probeLocations": [[L * c for c in pt] for pt in cp.level_points],
+            "writeControl": "timeStep",
+            "writeInterval": 1,
+        }
     cols = cp.elevation
     if cols:
         functions["wallAlpha"] = {
@@ -574,6 +599,7 @@ def case_meta(cp: CasePlan) -> dict:
         "wave_lines": cp.wave_lines,
         "p_ref_pa": cp.p_ref_pa,
         "z_ref_m": cp.z_ref_m,
+        "level_points": [list(p) for p in cp.level_points],
         "fill_depth_m": float(cp.scene.fill_depth_m),
         "height_m": float(cp.poly[:, 1].max()),
         "snapshots_s": list(cp.snapshots_s),

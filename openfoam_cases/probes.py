@@ -54,7 +54,30 @@ from foamlib import FoamFieldFile, FoamFile
 from sloshing.probes import Snapshot, surface_z_m
 
 __all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes", "field_times", "match_snapshot_times",
-           "snapshot_lag_s", "read_snapshots"]
+           "snapshot_lag_s", "read_snapshots", "level_offset_pa", "LEVEL_DRY_ALPHA"]
+
+# pRefPoint's cell counts as air below this water fraction (VOF droplets smear to alpha ~ 1e-3; an interface
+# cell is 0.5): above it the pressure level comes from the driest other roof probe (case module doc)
+LEVEL_DRY_ALPHA = 0.1
+
+
+def level_offset_pa(p_level_pa: np.ndarray, alpha_level: np.ndarray, p_calm_pa: float,
+                    dry_alpha: float = LEVEL_DRY_ALPHA) -> tuple[np.ndarray, np.ndarray]:
+    """The correction of interFoam's pressure level at each time (case module doc, "Pressure reference").
+
+    ``p_level_pa`` and ``alpha_level`` (n_times, n_points): p [Pa] and alpha.water at the pressure-level probes,
+    column 0 at pRefPoint, where interFoam pins p to ``p_calm_pa`` (the calm air pressure at that height, the same
+    for every column: one cell row). Returns (offset [Pa], source column) per time: 0 and column 0 while
+    pRefPoint is dry (alpha < dry_alpha), else ``p_calm_pa - p`` at the driest column (the ullage there read back
+    to its calm pressure). Add the offset to every p of that time."""
+    p = np.asarray(p_level_pa, float)
+    a = np.asarray(alpha_level, float)
+    if p.shape != a.shape or p.ndim != 2 or p.shape[1] < 1:
+        raise ValueError(f"pressure-level samples: p {p.shape} and alpha {a.shape} must be (times, points)")
+    src = np.where(a[:, 0] < dry_alpha, 0, np.argmin(a, axis=1))
+    rows = np.arange(len(p))
+    off = np.where(src == 0, 0.0, p_calm_pa - p[rows, src])
+    return off, src
 
 
 class ProbeReadError(RuntimeError):
@@ -114,16 +137,32 @@ def read_probe_dir(case_dir: str | Path, name: str, field: str, n_expected: int 
 
 
 def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = True) -> dict:
-    """Gauge pressure (Pa, total: p at the face), wall-column and wave-probe elevations (m) from a case.
+    """Gauge pressure (Pa, total: p at the face, with the pressure level corrected while pRefPoint is wet:
+    ``level_offset_pa``), wall-column and wave-probe elevations (m) from a case.
 
-    A case whose metadata lists wave lines but has no ``waveAlpha`` samples raises
-    :class:`ProbeReadError` (the wave record is part of such a case), unless ``require_waves``
-    is False (a run stopped before its first 5 ms sample: ``run.partial_dataset``).
+    A case whose metadata lists wave lines or pressure-level points but has no ``waveAlpha`` or
+    ``pressureLevel`` samples raises :class:`ProbeReadError` (they are part of such a case), unless
+    ``require_waves`` is False (a run stopped before its first sample: ``run.partial_dataset``).
     """
     L = float(meta["settings"].get("length_scale", 1.0))
     names = meta["gauges"]
     t, p = read_probe_dir(case_dir, "gaugePressure", "p", len(names))
     out = {"time_s": t, "p_total_pa": p / (L * L)}
+    tl = None
+    if meta.get("level_points"):       # cases written before 2026-12-22 have none: interFoam's level as it stands
+        k = len(meta["level_points"])
+        try:
+            tl, pl = read_probe_dir(case_dir, "pressureLevel", "p", k)
+            tla, al = read_probe_dir(case_dir, "pressureLevel", "alpha.water", k)
+        except ProbeReadError:
+            if require_waves:          # a finished case must have them; a stopped one keeps its raw gauges
+                raise
+    if tl is not None:
+        on_t = lambda tt, v: v if (tt.shape == t.shape and np.array_equal(tt, t)) else \
+            np.stack([np.interp(t, tt, col) for col in v.T], axis=1)   # noqa: E731 (a line cut by a kill)
+        off, src = level_offset_pa(on_t(tl, pl) / (L * L), np.clip(on_t(tla, al), 0.0, 1.0), float(meta["p_ref_pa"]))
+        out.update(level_offset_pa=off, level_source=src)
+        out["p_total_pa"] = out["p_total_pa"] + off[:, None]
     try:  # cases written before the gauges sampled alpha.water have no such file
         ta, a = read_probe_dir(case_dir, "gaugePressure", "alpha.water", len(names))
         if not (ta.shape == t.shape and np.array_equal(ta, t)):  # a line cut by a kill in one file only

@@ -394,7 +394,8 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
     it moves with the tank) holds ``pRefValue = rho_a g (d - z_ref)``, its calm value. Hence
     ``p`` is the TOTAL pressure relative to the pressure at the calm free surface, with the
     ullage pressure at the reference cell held at its calm value (the air is incompressible,
-    so nothing else sets its level); at rest it is ``rho_w g (d - z)`` below and
+    so nothing else sets its level; while a wave wets pRefPoint the level is read back from the driest roof
+    probe instead, ``pressure_level_offset_pa``: ``probes.level_offset_pa``); at rest it is ``rho_w g (d - z)`` below and
     ``-rho_a g (z - d)`` above the surface. The face value is divided by ``length_scale**2``
     (case units -> Pa; ``probes.py``) and passed as ``total_pressure_pa`` with ``phases = 2``
     (the run models the air): ``sloshing.probes.make_dataset`` subtracts
@@ -420,6 +421,15 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
         mesh_max_skewness=cm.get("max_skewness") or -1.0,
         decomposition=meta.get("decomposition", "none (serial)"),
     )
+    if "level_offset_pa" in r:
+        ds["pressure_level_offset_pa"] = ("time", r["level_offset_pa"], {
+            "units": "Pa", "long_name": "added to every gauge: interFoam's pressure level read back from the driest "
+            "roof probe while pRefPoint's cell is wet (0 while it is dry; case module doc, 'Pressure reference')"})
+        ds.attrs["pressure_level"] = (f"pRefPoint while alpha < {oprobes.LEVEL_DRY_ALPHA:g}, else the driest of "
+                                      f"{len(meta['level_points'])} top-row probes; wet at pRefPoint "
+                                      f"{100 * float(np.mean(r['level_source'] != 0)):.2f} % of the samples")
+    else:
+        ds.attrs["pressure_level"] = "pRefPoint (a case without pressure-level probes)"
     if "gauge_alpha" in r:
         ds["gauge_alpha"] = (("time", "probe"), r["gauge_alpha"], {
             "units": "1", "long_name": "alpha.water on the gauge's wall face (the wall cell's value): wet fraction"})

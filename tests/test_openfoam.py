@@ -458,6 +458,8 @@ def test_tank_at_rest_hydrodynamic_pressure_is_zero(tmp_path, name, threads):
     assert ds.attrs["device"] == f"cpu: {threads} cores" and ds.attrs["n_elements"] > 1000
     assert ds.attrs["n_steps"] > 10 and ds.attrs["wall_time_s"] > 0
     assert float(ds.time[-1]) == pytest.approx(1.0, abs=1e-6)
+    # the roof stays dry at rest: pRefPoint sets the level throughout (case module doc, "Pressure reference")
+    assert np.all(ds.pressure_level_offset_pa.values == 0.0) and "wet at pRefPoint 0.00 %" in ds.attrs["pressure_level"]
     names = _submerged(sc)
     assert names, "scene has no submerged gauge"
     for n in names:
@@ -1004,10 +1006,70 @@ def test_missing_wave_output_fails_a_finished_case_but_not_a_partial_one(tmp_pat
     meta = oc.write_case(sc, c, cell_m=0.008, end_time_s=0.1)
     (c / "postProcessing/gaugePressure/0").mkdir(parents=True)
     (c / "postProcessing/gaugePressure/0/p").write_text("# Probe 0\n# Time p\n0.001 1 2 3\n0.002 1 2 3\n")
+    with pytest.raises(oprobes.ProbeReadError, match="pressureLevel"):
+        oprobes.read_case_probes(c, meta)
+    _level_files(c, ["0.001 " + "0 " * 5, "0.002 " + "0 " * 5], ["0.001 " + "0 " * 5, "0.002 " + "0 " * 5])
     with pytest.raises(oprobes.ProbeReadError, match="waveAlpha"):
         oprobes.read_case_probes(c, meta)
     ds = orun.partial_dataset(sc, c)
     assert ds.attrs["complete"] == 0 and not sprobes.has_elevation(ds) and ds.sizes["time"] == 2
+
+
+def _level_files(c, p_rows, alpha_rows):
+    d = c / "postProcessing/pressureLevel/0"
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "p").write_text("# Probe 0\n# Time\n" + "\n".join(p_rows) + "\n")
+    (d / "alpha.water").write_text("# Probe 0\n# Time\n" + "\n".join(alpha_rows) + "\n")
+
+
+def test_pressure_level_probes_sit_in_the_top_row_with_pref_point_first(tmp_path):
+    """The case's pressureLevel probes (case module doc, "Pressure reference"): pRefPoint, then LEVEL_FRACTIONS
+    of the top cell row's width, all at pRefPoint's height, every time step, p and alpha.water."""
+    sc = _scene("p50-sway-1.34hz-6.52mm")
+    meta = oc.write_case(sc, tmp_path / "c", cell_m=0.006, end_time_s=0.1)
+    fo = FoamFile(tmp_path / "c/system/controlDict")["functions"]["pressureLevel"]
+    pts = np.asarray(fo["probeLocations"], float) / 1000.0
+    pimple = FoamFile(tmp_path / "c/system/fvSolution")["PIMPLE"]
+    assert np.allclose(pts[0], np.asarray(pimple["pRefPoint"], float) / 1000.0)
+    assert np.allclose(pts[:, 2], meta["z_ref_m"]) and len(pts) == 1 + len(ocase.LEVEL_FRACTIONS)
+    assert np.allclose(np.asarray(meta["level_points"]), pts)
+    assert list(fo["fields"]) == ["p", "alpha.water"] and fo["writeControl"] == "timeStep" and fo["writeInterval"] == 1
+    assert np.all(np.diff(pts[1:, 0]) > 0) and abs(pts[0, 0]) < 0.01      # across the roof, pRefPoint at the centre
+
+
+def test_level_offset_reads_the_level_back_from_the_driest_roof_probe():
+    """pRefPoint dry (alpha < LEVEL_DRY_ALPHA): no offset, whatever the other probes read; wet: the offset that
+    brings the driest probe to its calm air pressure, added to every gauge (as interFoam pins the wet cell)."""
+    from openfoam_cases.probes import LEVEL_DRY_ALPHA, level_offset_pa
+
+    calm = -1.22
+    p = np.array([[calm, 5.0, -3.0], [calm, 40.0, -300.0 + calm], [calm, 7.0, 9.0]])
+    a = np.array([[0.0, 0.9, 0.0], [0.95, 0.6, 0.01], [LEVEL_DRY_ALPHA * 0.99, 1.0, 0.0]])
+    off, src = level_offset_pa(p, a, calm)
+    assert src.tolist() == [0, 2, 0]
+    np.testing.assert_allclose(off, [0.0, 300.0, 0.0])
+    with pytest.raises(ValueError, match="must be"):
+        level_offset_pa(p[:, :2], a, calm)
+
+
+def test_gauges_carry_the_level_offset_while_pref_point_is_wet(tmp_path):
+    """read_case_probes adds the offset to every gauge, in Pa (case units / L^2), and to_dataset records it:
+    synthetic probe files of a planned case, pRefPoint wet at the second sample only."""
+    from openfoam_cases import probes as oprobes
+
+    sc = _scene("p25-rest")
+    c = tmp_path / "c"
+    meta = oc.write_case(sc, c, cell_m=0.008, end_time_s=0.1)
+    meta["wave_lines"] = {}
+    L2 = 1e6
+    calm = meta["p_ref_pa"] * L2
+    (c / "postProcessing/gaugePressure/0").mkdir(parents=True)
+    (c / "postProcessing/gaugePressure/0/p").write_text("# Probe 0\n# Time p\n0.001 1e6 2e6 3e6\n0.002 1e6 2e6 3e6\n")
+    _level_files(c, [f"0.001 {calm} {calm} {calm} {calm} {calm}", f"0.002 {calm} {calm} {calm - 2.5e8} {calm} {calm}"],
+                 ["0.001 0 0 0 0 0", "0.002 0.8 0.7 0.0 0.5 0.9"])
+    r = oprobes.read_case_probes(c, meta)
+    np.testing.assert_allclose(r["level_offset_pa"], [0.0, 250.0])
+    np.testing.assert_allclose(r["p_total_pa"], [[1, 2, 3], [251, 252, 253]])
 
 
 # ---------------------------------------------------------------------------------------
