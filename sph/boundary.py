@@ -38,7 +38,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from .cells import CellGrid, cell_range, cell_slots
+from .cells import CellGrid, box_cell_slots, query_box
 from .eos import Material, tait_pressure
 from .geometry import inward_planes, wall_distance
 from .kernels import wendland_f, wendland_w
@@ -98,27 +98,25 @@ def mdbc_density(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: Cel
     rho_ref = mat.rho0
     A = wp.mat44(0.0)
     rhs = wp.vec4(0.0)
-    c_lo, c_hi = cell_range(G, g, prm.r_list)
-    for cz in range(c_lo[2], c_hi[2] + 1):
-        for cy in range(c_lo[1], c_hi[1] + 1):
-            for cx in range(c_lo[0], c_hi[0] + 1):
-                s0, s1 = cell_slots(G, cx, cy, cz)
-                for s in range(s0, s1):
-                    j = G.ids[s]
-                    if P.kind[j] == 0:
-                        dgj = g - P.pos[j]
-                        r2 = wp.dot(dgj, dgj)
-                        if r2 < 4.0 * h * h:
-                            qq = wp.sqrt(r2) / h
-                            w = wendland_w(qq, prm.ad)
-                            gw = dgj * wendland_f(qq, prm.ad, h)        # grad_g W_gj
-                            rhoj = P.rho[j]
-                            vj = mats[P.mat[j]].mass / rhoj
-                            x = -dgj                                     # r_j - r_g
-                            test = wp.vec4(w, gw[0], gw[1], gw[2])
-                            basis = wp.vec4(1.0, x[0], x[1], x[2])
-                            A += wp.outer(test, basis) * vj
-                            rhs += test * ((rhoj - rho_ref) * vj)   # fit rho - rho0: float32 keeps the small part
+    c_lo, c_n = query_box(G, g, prm.r_list)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        for s in range(s0, s1):
+            j = G.ids[s]
+            if P.kind[j] == 0:
+                dgj = g - P.pos[j]
+                r2 = wp.dot(dgj, dgj)
+                if r2 < 4.0 * h * h:
+                    qq = wp.sqrt(r2) / h
+                    w = wendland_w(qq, prm.ad)
+                    gw = dgj * wendland_f(qq, prm.ad, h)        # grad_g W_gj
+                    rhoj = P.rho[j]
+                    vj = mats[P.mat[j]].mass / rhoj
+                    x = -dgj                                     # r_j - r_g
+                    test = wp.vec4(w, gw[0], gw[1], gw[2])
+                    basis = wp.vec4(1.0, x[0], x[1], x[2])
+                    A += wp.outer(test, basis) * vj
+                    rhs += test * ((rhoj - rho_ref) * vj)   # fit rho - rho0: float32 keeps the small part
     r = rho_ref
     if prm.dim == 2:
         A[2, 2] = 1.0

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-__all__ = ["CellGrid", "CellList", "cell_range", "cell_slots"]
+__all__ = ["CellGrid", "CellList", "query_box", "box_cell_slots"]
 
 
 @wp.struct
@@ -67,19 +67,21 @@ def cell_coord(G: CellGrid, x: float):
 
 
 @wp.func
-def cell_range(G: CellGrid, p: wp.vec3, r: float):
-    """Integer cell coordinates (lo, hi) of the query box [p - r, p + r], hi clipped to lo + dims - 1."""
+def query_box(G: CellGrid, p: wp.vec3, r: float):
+    """The cells of the query box [p - r, p + r]: its lowest integer cell coordinates and its cell counts per
+    axis (at most dims, so that no hashed cell is visited twice). Visit cell k < n[0] n[1] n[2] of it with
+    box_cell_slots, k in order: x fastest, then y, then z."""
     lo = wp.vec3i(cell_coord(G, p[0] - r), cell_coord(G, p[1] - r), cell_coord(G, p[2] - r))
-    hi = wp.vec3i(wp.min(cell_coord(G, p[0] + r), lo[0] + G.dims[0] - 1),
-                  wp.min(cell_coord(G, p[1] + r), lo[1] + G.dims[1] - 1),
-                  wp.min(cell_coord(G, p[2] + r), lo[2] + G.dims[2] - 1))
-    return lo, hi
+    n = wp.vec3i(wp.min(cell_coord(G, p[0] + r) - lo[0] + 1, G.dims[0]),
+                 wp.min(cell_coord(G, p[1] + r) - lo[1] + 1, G.dims[1]),
+                 wp.min(cell_coord(G, p[2] + r) - lo[2] + 1, G.dims[2]))
+    return lo, n
 
 
 @wp.func
-def cell_slots(G: CellGrid, cx: int, cy: int, cz: int):
-    """Slot range [s0, s1) of G.ids that holds the particles of cell (cx, cy, cz)."""
-    c = hashed_cell(G, cx, cy, cz)
+def box_cell_slots(G: CellGrid, lo: wp.vec3i, n: wp.vec3i, k: int):
+    """Slot range [s0, s1) of G.ids holding the particles of the k-th cell of a query box (query_box)."""
+    c = hashed_cell(G, lo[0] + k % n[0], lo[1] + (k / n[0]) % n[1], lo[2] + k / (n[0] * n[1]))
     return G.start[c], G.start[c + 1]
 
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import warp as wp
 
-from .cells import CellGrid, cell_range, cell_slots
+from .cells import CellGrid, box_cell_slots, query_box
 from .eos import Material
 from .kernels import wendland_w
 from .model import Clock, Params, Particles
@@ -47,17 +47,15 @@ def water_fraction(prm: Params, mats: wp.array(dtype=Material), G: CellGrid, gp:
     """f = sum_b W(|g - r_b|, h) m_b/rho_b over water particles b (material 0) [-] (module doc)."""
     h = prm.h
     f = float(0.0)
-    c_lo, c_hi = cell_range(G, gp, prm.r_list)
-    for cz in range(c_lo[2], c_hi[2] + 1):
-        for cy in range(c_lo[1], c_hi[1] + 1):
-            for cx in range(c_lo[0], c_hi[0] + 1):
-                s0, s1 = cell_slots(G, cx, cy, cz)
-                for s in range(s0, s1):
-                    j = G.ids[s]
-                    if P.kind[j] == 0 and P.mat[j] == 0:
-                        r = wp.length(gp - P.pos[j])
-                        if r < 2.0 * h:
-                            f += wendland_w(r / h, prm.ad) * mats[0].mass / P.rho[j]
+    c_lo, c_n = query_box(G, gp, prm.r_list)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        for s in range(s0, s1):
+            j = G.ids[s]
+            if P.kind[j] == 0 and P.mat[j] == 0:
+                r = wp.length(gp - P.pos[j])
+                if r < 2.0 * h:
+                    f += wendland_w(r / h, prm.ad) * mats[0].mass / P.rho[j]
     return f
 
 
@@ -85,21 +83,19 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: Ce
     h = prm.h
     num = float(0.0)
     den = float(0.0)
-    c_lo, c_hi = cell_range(G, gp, prm.r_list)
-    for cz in range(c_lo[2], c_hi[2] + 1):
-        for cy in range(c_lo[1], c_hi[1] + 1):
-            for cx in range(c_lo[0], c_hi[0] + 1):
-                s0, s1 = cell_slots(G, cx, cy, cz)
-                for s in range(s0, s1):
-                    j = G.ids[s]
-                    if P.kind[j] == 0:
-                        d = gp - P.pos[j]
-                        r = wp.length(d)
-                        if r < 2.0 * h:
-                            mat = mats[P.mat[j]]
-                            w = wendland_w(r / h, prm.ad) * mat.mass / P.rho[j]
-                            num += w * (P.prs[j] - mat.background)
-                            den += w
+    c_lo, c_n = query_box(G, gp, prm.r_list)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        for s in range(s0, s1):
+            j = G.ids[s]
+            if P.kind[j] == 0:
+                d = gp - P.pos[j]
+                r = wp.length(d)
+                if r < 2.0 * h:
+                    mat = mats[P.mat[j]]
+                    w = wendland_w(r / h, prm.ad) * mat.mass / P.rho[j]
+                    num += w * (P.prs[j] - mat.background)
+                    den += w
     p = float(0.0)
     if den >= prm.gauge_min_ksum:
         p = num / den

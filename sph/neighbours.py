@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from .cells import CellGrid, cell_range, cell_slots
+from .cells import CellGrid, box_cell_slots, query_box
 from .model import ERR_NBR_OVERFLOW, Clock, Lists, Params, Particles, raise_error
 
 
@@ -67,27 +67,25 @@ def build_lists(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Parti
     nb = int(0)
     over = int(0)
     aside_i = P.kind[i] == 2                  # KIND_ASIDE (integrator.py): in no list
-    c_lo, c_hi = cell_range(G, p, prm.r_list)
-    for cz in range(c_lo[2], c_hi[2] + 1):
-        for cy in range(c_lo[1], c_hi[1] + 1):
-            for cx in range(c_lo[0], c_hi[0] + 1):
-                s0, s1 = cell_slots(G, cx, cy, cz)
-                for s in range(s0, s1):
-                    j = G.ids[s]
-                    if j != i and not aside_i and P.kind[j] != 2:
-                        bound_j = P.kind[j] != 0
-                        if not (bound_i and bound_j):
-                            d = p - pos[j]
-                            if wp.dot(d, d) < r2max:
-                                if nf + nb < prm.max_nbr:
-                                    if bound_j:
-                                        nbr_put(prm, L, i, prm.max_nbr - 1 - nb, j)
-                                        nb += 1
-                                    else:
-                                        nbr_put(prm, L, i, nf, j)
-                                        nf += 1
-                                else:
-                                    over = 1
+    c_lo, c_n = query_box(G, p, prm.r_list)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        for s in range(s0, s1):
+            j = G.ids[s]
+            if j != i and not aside_i and P.kind[j] != 2:
+                bound_j = P.kind[j] != 0
+                if not (bound_i and bound_j):
+                    d = p - pos[j]
+                    if wp.dot(d, d) < r2max:
+                        if nf + nb < prm.max_nbr:
+                            if bound_j:
+                                nbr_put(prm, L, i, prm.max_nbr - 1 - nb, j)
+                                nb += 1
+                            else:
+                                nbr_put(prm, L, i, nf, j)
+                                nf += 1
+                        else:
+                            over = 1
     L.n_fluid[i] = nf
     L.n_bound[i] = nb
     L.pos_build[i] = p
