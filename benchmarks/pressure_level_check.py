@@ -39,23 +39,19 @@ def main(argv=None):
     ds = probes.open(a.probes)
     if "pressure_level_offset_pa" in ds:
         sys.exit(f"pressure_level_check: {a.probes} is corrected already (pressure_level_offset_pa)")
-    L = float(meta["settings"].get("length_scale", 1.0))
-    tl, pl = oprobes.read_probe_dir(a.case_dir, a.function_object, "p")
-    tla, al = oprobes.read_probe_dir(a.case_dir, a.function_object, "alpha.water")
     t = ds["time"].values
-    on_t = lambda tt, v: np.stack([np.interp(t, tt, col) for col in v.T], axis=1)  # noqa: E731
-    off, src = oprobes.level_offset_pa(on_t(tl, pl) / (L * L), np.clip(on_t(tla, al), 0, 1), float(meta["p_ref_pa"]))
+    off, src, n_points = oprobes.case_level_offset_pa(a.case_dir, meta, t, name=a.function_object)
     out = ds.copy()
     out["pressure"] = ds["pressure"] + off[:, None]
     out["pressure_level_offset_pa"] = ("time", off, {"units": "Pa", "long_name": "added to every gauge "
                                        "(openfoam_cases.probes.level_offset_pa; benchmarks/pressure_level_check.py)"})
     out.attrs["pressure_level"] = (f"corrected by benchmarks/pressure_level_check.py from function object "
-                                   f"{a.function_object} ({pl.shape[1]} points, pRefPoint first)")
+                                   f"{a.function_object} ({n_points} points, pRefPoint first)")
     probes.write(out, a.out)
     i = int(np.argmax(np.abs(off)))
     summary = {
         "case_dir": str(Path(a.case_dir).resolve()), "probes": a.probes, "function_object": a.function_object,
-        "points": pl.shape[1], "dry_alpha": oprobes.LEVEL_DRY_ALPHA, "samples": int(len(t)),
+        "points": n_points, "dry_alpha": oprobes.LEVEL_DRY_ALPHA, "samples": int(len(t)),
         "pref_wet_fraction": float(np.mean(src != 0)),
         "max_abs_offset_pa": float(abs(off[i])), "max_abs_offset_at_s": float(t[i]),
         "gauges": {str(g): {"raw_min_pa": float(ds["pressure"].sel(probe=g).min()),

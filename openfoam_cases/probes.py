@@ -54,7 +54,8 @@ from foamlib import FoamFieldFile, FoamFile
 from sloshing.probes import Snapshot, surface_z_m
 
 __all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes", "field_times", "match_snapshot_times",
-           "snapshot_lag_s", "read_snapshots", "level_offset_pa", "LEVEL_DRY_ALPHA"]
+           "snapshot_lag_s", "read_snapshots", "level_offset_pa", "case_level_offset_pa", "on_times",
+           "LEVEL_DRY_ALPHA"]
 
 # pRefPoint's cell counts as air below this water fraction (VOF droplets smear to alpha ~ 1e-3; an interface
 # cell is 0.5): above it the pressure level comes from the driest other roof probe (case module doc)
@@ -136,6 +137,27 @@ def read_probe_dir(case_dir: str | Path, name: str, field: str, n_expected: int 
     return a[idx, 0], a[idx, 1:]
 
 
+def on_times(t: np.ndarray, t_samples: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Samples ``v`` (n_samples, columns) of another probe file at the times ``t``: as they are when that file has
+    the same times, else linear per column (a line cut by a kill in one file only)."""
+    if t_samples.shape == t.shape and np.array_equal(t_samples, t):
+        return v
+    return np.stack([np.interp(t, t_samples, col) for col in v.T], axis=1)
+
+
+def case_level_offset_pa(case_dir: str | Path, meta: dict, t: np.ndarray, name: str = "pressureLevel",
+                         n_points: int | None = None) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`level_offset_pa` at the times ``t`` from a case's pressure-level probes (function object ``name``,
+    pRefPoint first; ``p`` in case units, converted with ``length_scale``): (offset [Pa], source column, number
+    of probes). Raises :class:`ProbeReadError` when the samples are missing."""
+    L = float(meta["settings"].get("length_scale", 1.0))
+    tp, p = read_probe_dir(case_dir, name, "p", n_points)
+    ta, a = read_probe_dir(case_dir, name, "alpha.water", n_points)
+    off, src = level_offset_pa(on_times(t, tp, p) / (L * L), np.clip(on_times(t, ta, a), 0.0, 1.0),
+                               float(meta["p_ref_pa"]))
+    return off, src, p.shape[1]
+
+
 def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = True) -> dict:
     """Gauge pressure (Pa, total: p at the face, with the pressure level corrected while pRefPoint is wet:
     ``level_offset_pa``), wall-column and wave-probe elevations (m) from a case.
@@ -148,26 +170,18 @@ def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = 
     names = meta["gauges"]
     t, p = read_probe_dir(case_dir, "gaugePressure", "p", len(names))
     out = {"time_s": t, "p_total_pa": p / (L * L)}
-    tl = None
     if meta.get("level_points"):       # cases written before 2026-12-22 have none: interFoam's level as it stands
-        k = len(meta["level_points"])
         try:
-            tl, pl = read_probe_dir(case_dir, "pressureLevel", "p", k)
-            tla, al = read_probe_dir(case_dir, "pressureLevel", "alpha.water", k)
+            off, src, _ = case_level_offset_pa(case_dir, meta, t, n_points=len(meta["level_points"]))
         except ProbeReadError:
             if require_waves:          # a finished case must have them; a stopped one keeps its raw gauges
                 raise
-    if tl is not None:
-        on_t = lambda tt, v: v if (tt.shape == t.shape and np.array_equal(tt, t)) else \
-            np.stack([np.interp(t, tt, col) for col in v.T], axis=1)   # noqa: E731 (a line cut by a kill)
-        off, src = level_offset_pa(on_t(tl, pl) / (L * L), np.clip(on_t(tla, al), 0.0, 1.0), float(meta["p_ref_pa"]))
-        out.update(level_offset_pa=off, level_source=src)
-        out["p_total_pa"] = out["p_total_pa"] + off[:, None]
+        else:
+            out.update(level_offset_pa=off, level_source=src)
+            out["p_total_pa"] = out["p_total_pa"] + off[:, None]
     try:  # cases written before the gauges sampled alpha.water have no such file
         ta, a = read_probe_dir(case_dir, "gaugePressure", "alpha.water", len(names))
-        if not (ta.shape == t.shape and np.array_equal(ta, t)):  # a line cut by a kill in one file only
-            a = np.stack([np.interp(t, ta, col) for col in a.T], axis=1)
-        out["gauge_alpha"] = np.clip(a, 0.0, 1.0)
+        out["gauge_alpha"] = np.clip(on_times(t, ta, a), 0.0, 1.0)
     except ProbeReadError:
         pass
     el = meta.get("elevation") or {}
