@@ -298,6 +298,21 @@ def block_mesh_dict(cp: CasePlan) -> dict:
     return bmd
 
 
+def _cell_probes(L: float, points, fields: list[str], every_s: float | None = None) -> dict:
+    """A ``probes`` function object (cell values; ``fixedLocations false``: the cells found at t = 0 are kept
+    while the mesh moves) at ``points`` (m, scaled by L), written every time step or every ``every_s``
+    (``runTime``: the first step after each interval; it does not shorten steps)."""
+    return {
+        "type": "probes",
+        "libs": ['"libsampling.so"'],
+        "fixedLocations": False,
+        "fields": fields,
+        "probeLocations": [[L * c for c in pt] for pt in points],
+        "writeControl": "timeStep" if every_s is None else "runTime",
+        "writeInterval": 1 if every_s is None else every_s,
+    }
+
+
 def _function_objects(cp: CasePlan) -> dict:
     L = cp.L
     functions: dict = {
@@ -313,39 +328,16 @@ def _function_objects(cp: CasePlan) -> dict:
             "writeInterval": 1,
         }
     }
-    if cp.level_points:
-        functions["pressureLevel"] = {      # module doc, "Pressure reference"
-            "type": "probes",
-            "libs": ['"libsampling.so"'],
-            "fixedLocations": False,
-            "fields": ["p", "alpha.water"],
-            "probeLocations": [[L * c for c in pt] for pt in cp.level_points],
-            "writeControl": "timeStep",
-            "writeInterval": 1,
-        }
+    if cp.level_points:      # module doc, "Pressure reference"
+        functions["pressureLevel"] = _cell_probes(L, cp.level_points, ["p", "alpha.water"])
     cols = cp.elevation
     if cols:
-        functions["wallAlpha"] = {
-            "type": "probes",
-            "libs": ['"libsampling.so"'],
-            "fixedLocations": False,
-            "fields": ["alpha.water"],
-            "probeLocations": [[L * c for c in pt] for pt in cols["left"] + cols["right"]],
-            # every ~5 ms (first step after each interval; runTime does not shorten steps):
-            # 2 x 30-60 probes every step would be ~100 MB over a 30 s run
-            "writeControl": "runTime",
-            "writeInterval": cp.settings.elevation_dt_s,
-        }
-    if cp.wave_lines:
-        functions["waveAlpha"] = {
-            "type": "probes",
-            "libs": ['"libsampling.so"'],
-            "fixedLocations": False,  # the cells found at t = 0 are kept: the lines move with the tank
-            "fields": ["alpha.water"],
-            "probeLocations": [[L * c for c in pt] for w in cp.wave_lines.values() for pt in w["points"]],
-            "writeControl": "runTime",
-            "writeInterval": cp.settings.elevation_dt_s,
-        }
+        # every ~5 ms: 2 x 30-60 probes every step would be ~100 MB over a 30 s run
+        functions["wallAlpha"] = _cell_probes(L, cols["left"] + cols["right"], ["alpha.water"],
+                                              cp.settings.elevation_dt_s)
+    if cp.wave_lines:        # the lines move with the tank (fixedLocations false)
+        functions["waveAlpha"] = _cell_probes(L, [pt for w in cp.wave_lines.values() for pt in w["points"]],
+                                              ["alpha.water"], cp.settings.elevation_dt_s)
     return functions | _snapshot_objects(cp)
 
 
