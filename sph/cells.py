@@ -114,7 +114,8 @@ def order_points(G: CellGrid):
 
 class CellList:
     """Host owner of one solver's CellGrid: ``build(pos)`` bins n particles (graph-capturable: launches,
-    a memset and a scan on the current stream, nothing shared with another CellList)."""
+    a memset and a scan on the current stream, nothing shared with another CellList); kernels query it with
+    query_box and box_cell_slots."""
 
     def __init__(self, dims: tuple[int, int, int], cell_m: float, n: int, device):
         self.n, self.device, self.cell_m = int(n), device, float(cell_m)
@@ -136,20 +137,3 @@ class CellList:
         wp.utils.array_scan(g.count, self._ends, inclusive=True)
         wp.launch(scatter_points, n, inputs=[g], device=dev)
         wp.launch(order_points, n, inputs=[g], device=dev)
-
-    def pairs_within(self, pos: np.ndarray, r: float) -> set:
-        """Host check (tests): the (i, j) pairs, i != j, closer than r, found through the built cells."""
-        start, ids = self.grid.start.numpy(), self.grid.ids.numpy()
-        dims = np.array([self.grid.dims[k] for k in range(3)])
-        out = set()
-        for i, p in enumerate(pos):
-            lo = np.floor((p - r) / self.cell_m).astype(int)
-            hi = np.minimum(np.floor((p + r) / self.cell_m).astype(int), lo + dims - 1)
-            for cz in range(lo[2], hi[2] + 1):
-                for cy in range(lo[1], hi[1] + 1):
-                    for cx in range(lo[0], hi[0] + 1):
-                        c = cx % dims[0] + dims[0] * (cy % dims[1] + dims[1] * (cz % dims[2]))
-                        for j in ids[start[c]:start[c + 1]]:
-                            if j != i and np.sum((p - pos[j]) ** 2) < r * r:
-                                out.add((i, int(j)))
-        return out

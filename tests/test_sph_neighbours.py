@@ -4,7 +4,7 @@ import pytest
 import warp as wp
 
 import sph
-from sph.cells import CellList
+from sph.cells import CellGrid, CellList, box_cell_slots, query_box
 from sph.neighbours import brute_force_pairs, lists_to_pairs
 
 wp.config.log_level = wp.LOG_WARNING
@@ -38,31 +38,53 @@ def test_lists_equal_brute_force(dim, lanes, cell):
     assert int(s.state.n_fluid.numpy().sum() + s.state.n_bound.numpy().sum()) == len(got)     # no particle listed twice
 
 
+@wp.kernel
+def _count_within(G: CellGrid, pos: wp.array(dtype=wp.vec3), r: float, count: wp.array(dtype=int)):
+    """Neighbours of each point closer than r, found through the cell queries the solver's kernels use."""
+    i = wp.tid()
+    p = pos[i]
+    n = int(0)
+    c_lo, c_n = query_box(G, p, r)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        for s in range(s0, s1):
+            j = G.ids[s]
+            if j != i:
+                d = p - pos[j]
+                if wp.dot(d, d) < r * r:
+                    n += 1
+    count[i] = n
+
+
 @pytest.mark.parametrize("device", ["cpu", pytest.param("cuda:0", marks=[pytest.mark.gpu, pytest.mark.skipif(
     wp.get_cuda_device_count() == 0, reason="no CUDA device")])])
 def test_cell_list_is_a_stable_sort_and_finds_every_pair(device):
     """Points on both sides of the origin in a box wider than the hashed cells (so cells wrap): ids is a
     permutation in the order of a stable sort by hashed cell, the slot ranges hold exactly each cell's points, and
-    the cell queries find every pair of brute force (up to float32 rounding at the radius). Two lists built one
-    after the other keep their own answers (nothing shared: sph/cells.py)."""
+    the cell queries (query_box, box_cell_slots) find each brute-force neighbour once (up to float32 rounding at
+    the radius). Two lists built one after the other keep their own answers (nothing shared: sph/cells.py)."""
     rng = np.random.default_rng(7)
     r, cell = 0.03, 0.03
     pos = rng.uniform(-0.2, 0.25, size=(600, 3)).astype(np.float32)
     other = rng.uniform(0.0, 0.1, size=(50, 3)).astype(np.float32)
     a = CellList((6, 5, 4), cell, len(pos), device)         # 0.45 m / 0.03 m = 15 cells per axis > dims: wraps
     b = CellList((4, 4, 4), cell, len(other), device)
-    a.build(wp.array(pos, dtype=wp.vec3, device=device))
+    pos_d = wp.array(pos, dtype=wp.vec3, device=device)
+    a.build(pos_d)
     b.build(wp.array(other, dtype=wp.vec3, device=device))
     ids, start, c = a.grid.ids.numpy(), a.grid.start.numpy(), a.grid.cell.numpy()
     assert sorted(ids) == list(range(len(pos)))
     np.testing.assert_array_equal(ids, np.argsort(c, kind="stable"))
     np.testing.assert_array_equal(np.diff(start), np.bincount(c, minlength=a.n_cells))
     assert sorted(b.grid.ids.numpy()) == list(range(len(other)))
-    ref = brute_force_pairs(pos.astype(np.float64), np.zeros(len(pos), dtype=int), r)
-    got = a.pairs_within(pos, r)
-    d = lambda p: np.linalg.norm(pos[p[0]].astype(np.float64) - pos[p[1]])  # noqa: E731
-    assert len(ref) > 100
-    assert [p for p in got ^ ref if abs(d(p) - r) > 1e-6 * r] == []
+    count = wp.zeros(len(pos), dtype=int, device=device)
+    wp.launch(_count_within, len(pos), inputs=[a.grid, pos_d, r, count], device=device)
+    got = count.numpy()
+    d = np.linalg.norm(pos.astype(np.float64)[:, None, :] - pos[None, :, :], axis=2)
+    np.fill_diagonal(d, np.inf)
+    lo, hi = (d < r * (1 - 1e-6)).sum(axis=1), (d < r * (1 + 1e-6)).sum(axis=1)   # float32 rounding at r
+    assert lo.sum() > 100
+    assert np.all((lo <= got) & (got <= hi))      # none missed, none found twice
 
 
 def test_list_rebuild_follows_displacement():
