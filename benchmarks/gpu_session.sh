@@ -4,7 +4,8 @@
 # PyYAML, attrs; not netCDF4 or jsonschema):
 #   bash ../shared/gpu/pack-warp.sh netCDF4 cftime jsonschema jsonschema-specifications referencing rpds-py
 #   python benchmarks/warm_cuda_cache.py --arch 90 --lanes 4 --out .gpu/kcache     # CUDA binaries, built here
-# call 1 carries .gpu/site.part-00 and .gpu/kcache (and .whl, if any) and runs phase "stage"; call 2, right after
+# call 1 carries .gpu/site.part-00 and .gpu/kcache (or .gpu/kcache.tar.xz: tar -cJf .gpu/kcache.tar.xz -C .gpu/kcache .)
+# (and .whl, if any) and runs phase "stage"; call 2, right after
 # (an idle machine goes back after ~30 s), carries .gpu/site.part-01 and runs any phase (it unpacks Warp first).
 # The workflow on the GPU box (phase "workflow": Snakemake and what it needs, Python 3.12 wheels):
 #   bash benchmarks/pack_workflow.sh      # -> .gpu/whl (carry it in call 2 beside .gpu/site.part-01)
@@ -20,6 +21,7 @@ f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
   mkdir -p /tmp/stage && cp .gpu/site.part-00 /tmp/stage/ || exit 3
   mkdir -p /tmp/kcache && { [ ! -d .gpu/kcache ] || cp -r .gpu/kcache/. /tmp/kcache/; }
+  [ ! -f .gpu/kcache.tar.xz ] || tar -xJf .gpu/kcache.tar.xz -C /tmp/kcache || exit 3   # the cache packed (1/14 the size)
   if ls .whl/*.whl >/dev/null 2>&1; then   # extra wheels (pack-warp.sh can also put them into the Warp halves)
     python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/whl .whl/*.whl || exit 3
   fi
@@ -180,10 +182,19 @@ twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if th
       --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
   ;;
 workflow)  # Snakemake on the GPU box: SMK_TARGET (default: the paper campaign's coarse 2D batch) with the project's own
-           # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar (untar it in the CPU box's checkout)
+           # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar (untar it in the CPU box's checkout).
+           # SMK_RUNTIME_MIN: the SPH jobs' runtime (minutes), so that they stop inside the call with restart files
+           # (sloshing.cli.job_wall_limit_s) which the next call on a warm machine resumes (results/ stays there;
+           # on a fresh one, carry results/ back)
   c=${SMK_CAMPAIGN:-paper}
+  res=""
+  if [ -n "$SMK_RUNTIME_MIN" ]; then
+    for r in sph_run $(python3 -c "import yaml; c = yaml.safe_load(open('workflow/config/config.yaml'))['campaigns']['$c']
+print(' '.join('sph_batch_' + b for b in c.get('sph_batches') or {}))"); do res="$res $r:runtime=$SMK_RUNTIME_MIN"; done
+    res="--set-resources$res"
+  fi
   timeout ${SMK_TIMEOUT:-560} python3 -m snakemake ${SMK_TARGET:-sph_batch_gpu-2d-coarse} --config campaign=$c -c1 \
-      --scheduler greedy --resources gpu=1 --rerun-incomplete 2>&1 | grep -v "^\s*$" | tail -40
+      --scheduler greedy --resources gpu=1 --rerun-incomplete $res 2>&1 | grep -v "^\s*$" | tail -40
   tar -cf $OUT/sph_results.tar results/$c/sph results/$c/logs/sph 2>/dev/null; ls -la $OUT
   ;;
 esac

@@ -47,6 +47,18 @@ def run_adapter(smk, fn: Callable[[], object]) -> None:
         sys.exit(1)
 
 
+def job_wall_limit_s(smk) -> float | None:
+    """A workflow job's own wall limit [s]: its ``runtime`` resource (minutes; the rules' default, a profile's
+    or ``--set-resources``) less a margin for writing its files and Snakemake's bookkeeping (5 %, at least
+    60 s); None when the job has no runtime resource. A solver that stops there writes a restart file and
+    the next call of the same job resumes it."""
+    minutes = getattr(getattr(smk, "resources", None), "runtime", None)
+    if not isinstance(minutes, (int, float)) or minutes <= 0:
+        return None
+    seconds = 60.0 * float(minutes)
+    return max(seconds - max(60.0, 0.05 * seconds), 0.5 * seconds)
+
+
 @contextlib.contextmanager
 def one_line_errors():
     """Turn user errors into a one-line message on stderr and exit status 2."""

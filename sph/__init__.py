@@ -8,7 +8,7 @@ geometry (particles), model (Model/State), solver, api (sph.run), cli.
 from .api import make_solver, run, to_dataset
 from .config import RunConfig
 from .geometry import Case, InputError, box_case, case_from_scene, particle_counts
-from .solver import SimulationError, Solver, __version__
+from .solver import SimulationError, Solver, WallLimitReached, __version__
 
-__all__ = ["RunConfig", "Solver", "SimulationError", "InputError", "Case", "box_case", "case_from_scene",
+__all__ = ["RunConfig", "Solver", "SimulationError", "WallLimitReached", "InputError", "Case", "box_case", "case_from_scene",
            "particle_counts", "run", "make_solver", "to_dataset", "__version__"]

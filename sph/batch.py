@@ -22,7 +22,7 @@ from typing import Any, Callable
 import warp as wp
 
 from .config import RunConfig
-from .solver import SimulationError, Solver
+from .solver import SimulationError, Solver, WallLimitReached
 
 __all__ = ["BatchJob", "BatchResult", "run_batch"]
 
@@ -60,11 +60,16 @@ def _check_one_device(jobs: list[BatchJob]) -> None:
 
 
 def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | None = None,
-              progress: bool = False) -> list[BatchResult]:
+              progress: bool = False, stale_restart: str = "refuse") -> list[BatchResult]:
     """Run every job to its end time side by side on their common device; returns the results in job order.
 
     ``on_done(result)`` is called as each run finishes (or blows up), so that its probe file can be written
-    while the others go on. Bad input (sph.geometry.InputError, ValueError) is raised before any run starts."""
+    while the others go on. Bad input (sph.geometry.InputError, ValueError) is raised before any run starts.
+
+    Restart files (each run's Control.restart_file): a run resumes from its own (``stale_restart`` as
+    Solver.resume's ``stale``), writes it every restart_every_s and at its end; when the first run's wall
+    limit is reached every unfinished run writes its file and WallLimitReached names them (the same call
+    again resumes them all; the finished ones come back at once from their end-time files)."""
     from . import api
 
     if not jobs:
@@ -82,6 +87,7 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
         wp.synchronize_device(dev)           # set-up (default stream) done before the streams start
     for s in solvers:
         s.batch_size = len(solvers)
+        s.resume(stale=stale_restart)
     results = [BatchResult(job=j, solver=s) for j, s in zip(jobs, solvers)]
     active = list(range(len(jobs)))
     t_sim = {i: solvers[i].time_now() for i in active}
@@ -96,6 +102,8 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
         s.wall_time = wall0[i] + r.wall_s
         if error is None:
             r.dataset = api.to_dataset(s)
+            if s.cfg.control.restart_file:
+                s.save_checkpoint(s.cfg.control.restart_file)
         r.error = error
         active.remove(i)
         if progress:
@@ -131,4 +139,15 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                                             tag=f" [{results[i].job.name}]")
             if t_sim[i] >= s.end_time - 1e-12:      # poll has checked the error record up to here
                 finish(i, None)
+            elif s.restart_tick(wall0[i] + _time.perf_counter() - t0):
+                stopped = [k for k in active if k != i]
+                for k in stopped:
+                    if solvers[k].cfg.control.restart_file:
+                        solvers[k].save_checkpoint(solvers[k].cfg.control.restart_file,
+                                                   wall_time_s=wall0[k] + _time.perf_counter() - t0)
+                for k in [i, *stopped]:
+                    solvers[k].wall_time = wall0[k] + _time.perf_counter() - t0
+                names = ", ".join(f"{results[k].job.name} at t = {solvers[k].time_now():.4f} s" for k in [i, *stopped])
+                raise WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
+                                       f"for {names}; run again to resume")
     return results

@@ -2,7 +2,7 @@
 
 Exit codes as ``python -m sph run``: 0 every run written; 1 a run blew up or a write failed (one line per
 run: where and when; the other runs' files are written); 2 bad input (one line, before any run starts);
-130 interrupted (no file of an unfinished run). Every output path is checked before the batch starts; an
+75 stopped at a run's wall limit with the restart files written (the same command again resumes); 130 interrupted (no file of an unfinished run). Every output path is checked before the batch starts; an
 older file there is set aside as ``<out>.previous`` until its run's new file is written (sloshing.outputs).
 """
 from __future__ import annotations
@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 from .batch import BatchJob, BatchResult, run_batch
+from .solver import WallLimitReached
 from .config import RunConfig
 
 RUN_KEYS = ("scene", "out", "motion")
@@ -86,7 +87,7 @@ def load_batch(path: str, device: str | None = None) -> list[tuple[BatchJob, str
 
 
 def execute(pairs: list[tuple[BatchJob, str]], progress: bool = True,
-            on_written=None) -> list[BatchResult]:
+            on_written=None, stale_restart: str = "refuse") -> list[BatchResult]:
     """Run the jobs and write each finished run's probe file through sloshing.outputs.replacing (an older file
     is set aside as <out>.previous at the start and removed once the new one is in place; a run that blows up
     writes nothing and its older file stays as <out>.previous). ``on_written(result, out)`` after each write.
@@ -127,7 +128,7 @@ def execute(pairs: list[tuple[BatchJob, str]], progress: bool = True,
             t = outputs.replacing(o)
             tmps[j.name] = t.__enter__()
             targets[j.name] = t
-        return run_batch(jobs, on_done=done, progress=progress)
+        return run_batch(jobs, on_done=done, progress=progress, stale_restart=stale_restart)
     except BaseException as e:
         with contextlib.redirect_stderr(io.StringIO()):
             for t in list(targets.values()):
@@ -162,6 +163,9 @@ def main_batch(args) -> int:
     except (InputError, ValueError) as e:
         print(f"sph: error: {_one_line(e)}", file=sys.stderr)
         return 2
+    except WallLimitReached as e:
+        print(f"sph: {e}; no file written for the runs still going", file=sys.stderr)
+        return 75
     except KeyboardInterrupt:
         print("sph: batch interrupted; no file written for the runs still going", file=sys.stderr)
         return 130

@@ -121,6 +121,14 @@ class Control:
     """progress lines on stderr"""
     preset: str = "paper"
     """named option set to start from (sph/presets.py; paper = Table 3); other options win over the preset's"""
+    restart_file: str | None = None
+    """restart file (npz): resumed from when it exists (this run's only: Solver.fingerprint), written every
+    restart_every_s of wall time, at the wall limit and at the end (sph/solver.py Solver.resume)"""
+    restart_every_s: float = 600.0
+    """wall seconds between restart files, with restart_file [s]"""
+    wall_limit_s: float | None = None
+    """stop after this many wall seconds of the solver's process with restart_file written (a job's time
+    limit: the next call resumes; ``python -m sph run`` exits 75) [s]"""
 
 
 @dataclass
@@ -267,6 +275,11 @@ class RunConfig:
             raise ValueError(f"rho_band must be in (0, 1), got {nu.rho_band}")
         if not (math.isfinite(co.check_every_s) and co.check_every_s > 0):
             raise ValueError(f"check_every_s must be a finite number > 0, got {co.check_every_s}")
+        positive("restart_every_s", co.restart_every_s)
+        if co.wall_limit_s is not None:
+            positive("wall_limit_s", co.wall_limit_s)
+            if not co.restart_file:
+                raise ValueError("wall_limit_s needs restart_file (where the run stops, it writes its restart file)")
         if not (math.isfinite(ga.gauge_rate_hz) and ga.gauge_rate_hz >= 1000.0):
             raise ValueError(f"gauge_rate_hz must be >= 1000 Hz, got {ga.gauge_rate_hz}")
         if not (math.isfinite(ga.gauge_offset_h) and ga.gauge_offset_h >= 0):
@@ -337,7 +350,8 @@ class RunConfig:
         """The options that change the answer (everything but run control and progress), for restart
         fingerprints. Device tuning is included: it changes the order of the neighbour sums."""
         out = self.as_flat()
-        for k in ("end_time", "device", "check_every_s", "progress", "preset"):   # a preset's effect is in its values
+        for k in ("end_time", "device", "check_every_s", "progress", "preset",   # a preset's effect is in its values
+                  "restart_file", "restart_every_s", "wall_limit_s"):
             out.pop(k)
         return out
 

@@ -46,6 +46,11 @@ class SimulationError(RuntimeError):
     """The run blew up (CLI: non-zero exit, no output written)."""
 
 
+class WallLimitReached(RuntimeError):
+    """The run stopped at its wall limit (Control.wall_limit_s) with its restart file written: not a blow-up;
+    the same call again resumes it (CLI: exit 75, no output written)."""
+
+
 def resolve_device(name):
     """The Warp device for a config's device name (None: Warp's default)."""
     if name is not None and str(name) != "cpu" and not str(name).startswith("cuda"):
@@ -447,6 +452,9 @@ class Solver:
         self._sort_at = None          # the absolute step of the next particle sort (set on first use)
         self.host_steps = 0           # steps issued (launched) so far
         self.wall_time = 0.0
+        self._process_t0 = _time.perf_counter()   # the wall limit counts from here (set-up included)
+        self._restart_saved_at = self._process_t0
+        self._resume_checked = False
         self.rebuild_lists()
         self.sample_gauges()          # t = 0 sample
 
@@ -747,6 +755,9 @@ class Solver:
                 if progress:
                     last_report = self.report_progress(t_sim, self.wall_time + _time.perf_counter() - t0w,
                                                        last_report, t_target)
+                if self.restart_tick(self.wall_time + _time.perf_counter() - t0w):
+                    self.wall_time += _time.perf_counter() - t0w
+                    raise WallLimitReached(self.wall_limit_message())
         wp.synchronize_device(self.device)
         self.wall_time += _time.perf_counter() - t0w
         self.check_error()
@@ -768,14 +779,64 @@ class Solver:
         return dt
 
     def run(self, progress=None):
-        """Advance to the end time, stopping at each snapshot instant of the case to record the free surface."""
+        """Advance to the end time, stopping at each snapshot instant of the case to record the free surface.
+        With Control.restart_file: resume from it first if it exists (Solver.resume), write it at the end."""
         progress = self.cfg.control.progress if progress is None else progress
+        self.resume()
         while self.next_stop() < self.end_time:
             self.advance_to(self.next_stop(), progress=progress)
             self.take_snapshot()
         self.advance_to(self.end_time, progress=progress)
         self.take_snapshot()          # an instant at the end time
+        if self.cfg.control.restart_file:
+            self.save_checkpoint(self.cfg.control.restart_file)   # a rerun (say, of a failed write) is instant
         return self
+
+    # ------------------------------------------------------------------ restart files and the wall limit
+    def resume(self, stale: str = "refuse") -> bool:
+        """Load Control.restart_file if it exists and this solver has not stepped yet; True if it resumed.
+
+        ``stale``: what to do with a restart file of another run (its fingerprint differs): "refuse" raises
+        InputError (one line naming the first field that differs); "set_aside" renames it to
+        ``<file>.stale`` and starts from t = 0 (a workflow whose run options changed)."""
+        path = self.cfg.control.restart_file
+        if self._resume_checked or not path or self.host_steps or not os.path.exists(path):
+            self._resume_checked = True
+            return False
+        self._resume_checked = True
+        try:
+            self.load_checkpoint(path)
+        except InputError as e:
+            if stale != "set_aside":
+                raise
+            os.replace(path, path + ".stale")
+            print(f"[sph] {e}: set aside as {path}.stale, starting from t = 0", file=sys.stderr, flush=True)
+            return False
+        while self.snapshot_due():      # saved past a snapshot instant before it was taken (a batch's other runs)
+            self.take_snapshot()
+        if self.cfg.control.progress:
+            print(f"[sph] resumed from {path} at t = {self.time_now():.4f} s, step {self.steps_done()}",
+                  file=sys.stderr, flush=True)
+        return True
+
+    def restart_tick(self, wall_time_s: float) -> bool:
+        """Write the restart file when Control.restart_every_s has passed since the last one; True (restart
+        file written) once the process has run Control.wall_limit_s. ``wall_time_s``: this run's wall time so
+        far (all processes), saved in the file."""
+        co = self.cfg.control
+        if not co.restart_file:
+            return False
+        now = _time.perf_counter()
+        limit = co.wall_limit_s is not None and now - self._process_t0 >= co.wall_limit_s
+        if limit or now - self._restart_saved_at >= co.restart_every_s:
+            self.save_checkpoint(co.restart_file, wall_time_s=wall_time_s)
+            self._restart_saved_at = _time.perf_counter()
+        return limit
+
+    def wall_limit_message(self) -> str:
+        co = self.cfg.control
+        return (f"wall limit {co.wall_limit_s:g} s reached at t = {self.time_now():.4f} s, step {self.steps_done()}: "
+                f"restart file {co.restart_file} written; run again to resume")
 
     # ------------------------------------------------------------------ free-surface snapshots
     def _pending_snapshots(self) -> list:
@@ -839,13 +900,20 @@ class Solver:
             out[f"config.{k}"] = v if isinstance(v, (int, float, str, bool)) or v is None else str(v)
         return out
 
-    def save_checkpoint(self, path: str) -> None:
-        """Write the evolving state and the run's fingerprint (npz) so that a later process can resume the run
-        exactly (load_checkpoint); written atomically (temporary file renamed into place)."""
+    def save_checkpoint(self, path: str, wall_time_s: float | None = None) -> None:
+        """Write the evolving state, the free-surface snapshots taken so far and the run's fingerprint (npz) so
+        that a later process can resume the run exactly (load_checkpoint); written atomically (temporary file
+        renamed into place). ``wall_time_s``: the run's wall time so far (default: Solver.wall_time)."""
         self.check_error()
+        with self.stream_scope():
+            wp.synchronize_device(self.device)
         data = {k: getattr(self.state, k).numpy() for k in State.CHECKPOINT}
         data["fingerprint"] = np.array(json.dumps(self.fingerprint()))
-        data["host"] = np.array([self.host_steps, self.wall_time])
+        data["host"] = np.array([self.host_steps, self.wall_time if wall_time_s is None else wall_time_s])
+        data["snapshot_times"] = np.array([[sn.request_s, sn.time_s] for sn in self.snapshots], dtype=np.float64
+                                          ).reshape(-1, 2)
+        for i, sn in enumerate(self.snapshots):
+            data[f"snapshot_{i}"] = np.stack([sn.x_m, sn.z_m, sn.alpha])
         tmp = path + ".part.npz"
         np.savez(tmp, **data)
         os.replace(tmp, path)
@@ -868,6 +936,10 @@ class Solver:
             getattr(self.state, k).assign(data[k])
         hs, wall = data["host"]
         self.host_steps, self.wall_time = int(hs), float(wall)
+        import sloshing.probes
+
+        self.snapshots = [sloshing.probes.Snapshot(float(req), float(t), *data[f"snapshot_{i}"])
+                          for i, (req, t) in enumerate(data["snapshot_times"])] if "snapshot_times" in data else []
         self._graph = None          # recapture
         self._sort_at = None
         self.refresh_packed()

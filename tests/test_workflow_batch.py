@@ -66,3 +66,35 @@ def test_a_blow_up_in_a_batch_is_recorded_and_the_others_are_written(tmp_path):
         assert st.t_stop_s is not None and st.step_stop is not None
         ds = probes.open(run_dir / f"{bad_run}/probes.nc", allow_partial=True)
         assert not probes.is_complete(ds)
+
+
+def test_jobs_stopped_at_their_wall_limit_resume_on_the_next_call(tmp_path):
+    """A job that reaches its wall limit (here the option wall_limit_s; in a campaign the job's runtime resource,
+    sloshing.cli.job_wall_limit_s) fails with its runs recorded as interrupted and restart.npz beside them; the
+    next call resumes, and the files are the ones an uninterrupted call writes (CPU: bit for bit)."""
+    from sloshing import status
+
+    limited = _CAMPAIGN.replace("device: cpu}", "device: cpu, wall_limit_s: 0.4}") + "    sph_batches: {pair: [a, b]}\n"
+    calls, seen = 0, set()
+    while True:
+        r = _smk(tmp_path / "limited", limited, "sph_all")
+        calls += 1
+        if r.returncode == 0:
+            break
+        assert "wall limit" in r.stderr, r.stderr[-3000:]
+        for run in ("a", "b", "c"):
+            st_file = tmp_path / f"limited/results/bt/sph/{run}/status.json"
+            if st_file.exists() and status.read_status(st_file).state == "interrupted":
+                seen.add(run)
+                assert (st_file.parent / "restart.npz").exists()
+        assert calls < 30, "not finished after 30 calls"
+    assert calls >= 2 and seen, "the wall limit never stopped a job"
+    r = _smk(tmp_path / "plain", _CAMPAIGN + "    sph_batches: {pair: [a, b]}\n", "sph_all")
+    assert r.returncode == 0, r.stderr[-3000:]
+    for run in ("a", "b", "c"):
+        d = tmp_path / "limited/results/bt/sph" / run
+        got, want = xr.open_dataset(d / "probes.nc"), xr.open_dataset(tmp_path / f"plain/results/bt/sph/{run}/probes.nc")
+        assert got.attrs["n_steps"] == want.attrs["n_steps"]
+        np.testing.assert_array_equal(got["pressure"].values, want["pressure"].values)
+        assert status.read_status(d / "status.json").state == "complete"
+        assert not (d / "restart.npz").exists()

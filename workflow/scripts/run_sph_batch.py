@@ -5,13 +5,19 @@ status record per run (sloshing.status; running while the batch runs, then compl
 A run that blows up: with the campaign's `on_divergence: record` its probes so far are written marked
 complete = 0 and the job succeeds (stability_check then fails); otherwise the job fails and Snakemake removes
 every output of the batch - the log names the runs that had been written so that a rerun can leave the failed
-one out of the batch."""
+one out of the batch.
 
-from sloshing.cli import run_adapter
+Restart files as sph_run's (restart.npz beside each run's probes): at the job's wall limit (its `runtime`
+resource less a margin) every unfinished run writes its own, is recorded as interrupted, and the job fails; the
+next call resumes them all (finished runs come back at once from their end-time files). They are removed once
+every output of the batch is written."""
+
+from sloshing.cli import job_wall_limit_s, run_adapter
 
 
 def main():
     import logging
+    from pathlib import Path
 
     import sph
     from sph.batch import BatchJob
@@ -20,29 +26,39 @@ def main():
 
     smk = snakemake  # noqa: F821
     log = logging.getLogger("sph_batch")
-    pairs, specs, scenes, started = [], {}, {}, {}
+    pairs, specs, scenes, started, recs, restarts = [], {}, {}, {}, {}, []
+    limit = job_wall_limit_s(smk)
     for name, spec, sc, mo, out in zip(smk.params.names, smk.params.specs, smk.input.scenes, smk.input.motions,
                                        smk.output.probes):
         s = scene.load(sc)
-        config = sph.RunConfig.flat(dim=spec["dim"], dp=spec["resolution_m"], end_time=s.end_time_s,
-                                    **spec.get("options", {}))
+        restarts.append(Path(out).with_name("restart.npz"))
+        options = {"restart_file": str(restarts[-1]), "wall_limit_s": limit, **spec.get("options", {})}
+        config = sph.RunConfig.flat(dim=spec["dim"], dp=spec["resolution_m"], end_time=s.end_time_s, **options)
         pairs.append((BatchJob(name=name, scene=s, config=config, motion=motion.read_csv(mo)), out))
         specs[name], scenes[name] = spec, s
-        rec = status.recording.for_run(out, run=name, solver="sph", spec=spec, scene=s, device=config.control.device
-                                       or "default")
+        rec = recs[name] = status.recording.for_run(out, run=name, solver="sph", spec=spec, scene=s,
+                                                    device=config.control.device or "default",
+                                                    is_interrupt=lambda e: isinstance(e, sph.WallLimitReached))
         started[name] = rec.__enter__().status.started_utc     # "running" until its outcome below
     log.info("batch %s: %d runs", smk.params.batch, len(pairs))
     where = {j.name: o for j, o in pairs}
 
     def written(r, o):
         log.info("%s written to %s: %s", r.job.name, o, r.solver.summary())
+        recs.pop(r.job.name)
         status.record_outcome(o, run=r.job.name, solver="sph", spec=specs[r.job.name], scene=scenes[r.job.name],
                               ds=r.dataset, started_utc=started[r.job.name])
 
-    results = execute(pairs, progress=True, on_written=written)
+    try:
+        results = execute(pairs, progress=True, on_written=written, stale_restart="set_aside")
+    except sph.WallLimitReached as e:
+        for rec in recs.values():      # the runs still going: interrupted, resumed by the next call
+            rec.__exit__(type(e), e, None)
+        raise
     bad = [r for r in results if not r.ok]
     for r in bad:
         name = r.job.name
+        recs.pop(name, None)
         partial = sph.to_dataset(r.solver, complete=False)
         status.record_outcome(where[name], run=name, solver="sph", spec=specs[name], scene=scenes[name], ds=partial,
                               error=r.error, diverged=True, started_utc=started[name])
@@ -54,6 +70,8 @@ def main():
         ok = ", ".join(r.job.name for r in results if r.ok) or "none"
         raise sph.SimulationError(f"batch {smk.params.batch}: {len(unrecorded)} of {len(results)} run(s) failed "
                                   f"(written: {ok}): " + "; ".join(f"{r.job.name}: {r.error}" for r in unrecorded))
+    for path in restarts:
+        path.unlink(missing_ok=True)
 
 
 run_adapter(snakemake, main)  # noqa: F821
