@@ -14,8 +14,8 @@ export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage mini quick profile one compare bar finish paper sweep batch twophase workflow)" >&2; exit 2 ;;
+  stage|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|verify|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage mini quick profile one compare bar finish paper sweep batch twophase verify workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -180,6 +180,12 @@ twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if th
       --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
   timeout ${TP3D_TIMEOUT:-150} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \
       --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
+  ;;
+verify)    # this tree's CUDA answers: the gpu-marked tests that need no CPU kernels (batch = solo on CUDA streams, the
+           # cell list), and the two-phase CUDA files for CPU = CUDA (compare at home, as in "twophase")
+  timeout ${PYTEST_TIMEOUT:-200} python3 -m pytest -q -p no:cacheprovider -m gpu tests/test_sph_batch.py \
+      tests/test_sph_neighbours.py 2>&1 | tail -8 | tee $OUT/pytest_gpu.log
+  for m in riemann mokos; do timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_tp_$m.npz 4 100 $m 2>&1 | f | tail -2; done
   ;;
 workflow)  # Snakemake on the GPU box: SMK_TARGET (default: the paper campaign's coarse 2D batch) with the project's own
            # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar (untar it in the CPU box's checkout).
