@@ -6,7 +6,11 @@ cannot run there: this runs each side on its own machine.
 
     python benchmarks/device_compare.py run cuda:0 out_cuda.npz [lanes [steps [riemann|mokos]]]
     python benchmarks/device_compare.py run cpu out_cpu.npz [lanes [steps [riemann|mokos]]]
-    python benchmarks/device_compare.py compare out_cpu.npz out_cuda.npz
+    python benchmarks/device_compare.py compare out_cpu.npz out_cuda.npz [--out results.json --label NAME]
+
+With --out, the differences and the verdict go into results.json under NAME (other labels there are kept), and a
+pair that does not agree exits 1 after writing them (the differences of two CPU runs at other lane widths, i.e. in
+another summation order, are the yardstick for a model that amplifies round-off).
 
 On CUDA the first chunk adds the warm-up step issued before graph capture, so a run asked for
 100 steps may record 101; `compare` then says which step count to rerun the other side with.
@@ -41,8 +45,11 @@ def run(device, out, steps=100, lanes=None, two_phase=None):
     np.savez(out, time=s.time_now(), steps=s.steps_done(), two_phase=str(two_phase), **P)
 
 
-def compare(a, b):
+def compare(a, b, out_json=None, label=None):
     A, B = np.load(a), np.load(b)
+    ma, mb = (str(X["two_phase"]) if "two_phase" in X.files else "None" for X in (A, B))
+    if ma != mb:
+        sys.exit(f"device_compare: {a} is of two_phase = {ma}, {b} of {mb}: not the same case")
     if int(A["steps"]) != int(B["steps"]):
         sys.exit(f"device_compare: {a} holds {int(A['steps'])} steps, {b} {int(B['steps'])}: "
                  f"rerun one side with steps = {max(int(A['steps']), int(B['steps']))}")
@@ -55,7 +62,23 @@ def compare(a, b):
         out["rho"] = float(np.abs(A["rho"][~air] - B["rho"][~air]).max())
         rho_ok = out["rho"] < 1e-2 and out["rho_air"] < 1e-4 * 1.204
     print(out)
-    assert out["pos"] < 2e-6 and rho_ok and out["vel"] < 1e-3 and out["time_rel"] < 1e-6
+    # single-phase CPU = CUDA tolerances of tests/test_sph_devices.py
+    agree = bool(out["pos"] < 2e-6 and rho_ok and out["vel"] < 1e-3 and out["time_rel"] < 1e-6)
+    if out_json:
+        import json
+
+        doc = json.load(open(out_json)) if os.path.exists(out_json) else {}
+        doc[label or f"{os.path.basename(a)} vs {os.path.basename(b)}"] = {
+            "a": os.path.basename(a), "b": os.path.basename(b), "two_phase": ma, "steps": int(A["steps"]),
+            "max_abs_diff": out, "agree_at_single_phase_tolerance": agree,
+            "tolerance": {"pos_m": 2e-6, "vel_m_s": 1e-3, "rho_water_kg_m3": 1e-2, "rho_air_kg_m3": 1.204e-4,
+                          "time_rel": 1e-6}}
+        with open(out_json, "w") as f:
+            json.dump(doc, f, indent=1)
+        if not agree:
+            print("devices differ beyond the single-phase tolerance")
+            sys.exit(1)
+    assert agree
     print("devices agree")
 
 
@@ -64,4 +87,13 @@ if __name__ == "__main__":
         run(sys.argv[2], sys.argv[3], lanes=int(sys.argv[4]) if len(sys.argv) > 4 else None,
             steps=int(sys.argv[5]) if len(sys.argv) > 5 else 100, two_phase=sys.argv[6] if len(sys.argv) > 6 else None)
     else:
-        compare(sys.argv[2], sys.argv[3])
+        import argparse
+
+        ap = argparse.ArgumentParser()
+        ap.add_argument("cmd")
+        ap.add_argument("a")
+        ap.add_argument("b")
+        ap.add_argument("--out")
+        ap.add_argument("--label")
+        args = ap.parse_args()
+        compare(args.a, args.b, args.out, args.label)
