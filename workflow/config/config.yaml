@@ -23,10 +23,13 @@ campaigns:
       sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 8.0, settle_s: 0.5}
       sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 8.0, settle_s: 0.5}
       sway-sph-5mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 8.0, settle_s: 0.5, options: {coefsound: 20}}
+      # the cheap two-phase model (issue #12 item 6), the gap campaign's sph-air: only the air differs from sway-sph-5mm
+      # (its 18 s there took 4.0x the single-phase run's wall time on the CPU)
+      sway-sph-5mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 8.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
     comparisons:
       - {name: rest, reference: rest-of-5mm, candidates: [], window_s: [0.5, 1.0]}
       - {name: pulse, reference: pulse-of-5mm, candidates: [], window_s: [1.2, 8.0], frequency_check: true}
-      - {name: sway, reference: sway-of-3mm, candidates: [sway-of-6mm, sway-of-4mm, sway-sph-5mm], window_s: [3.0, 8.0]}
+      - {name: sway, reference: sway-of-3mm, candidates: [sway-of-6mm, sway-of-4mm, sway-sph-5mm, sway-sph-5mm-air], window_s: [3.0, 8.0]}
     mesh_convergence:
       sway: [sway-of-6mm, sway-of-4mm, sway-of-3mm]
 
@@ -107,6 +110,11 @@ campaigns:
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-2mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph2d-0.8mm-mokos, p25-sway-sph3d-1.6mm]}
+      # Table 4's particle-spacing study at the coarse end, made by the batch gpu-2d-coarse alone (one GPU call,
+      # resumable): the SPH dp series against the interFoam meshes and their GCI band, before the fine runs exist
+      - {name: p25-sway-dp, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm,
+                      p25-sway-sph2d-1.6mm, p25-sway-sph2d-1.6mm-air]}
       - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p25-roll-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-mokos]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
