@@ -37,8 +37,9 @@ def one(scene: str, dim: int, dp: float, end: float, device: str, **kw) -> dict:
     wp.synchronize_device(s.device)
     t2, steps = time.perf_counter(), s.steps_done()
     timed_steps, timed_wall = steps - steps1, max(t2 - t1, 1e-9)
+    last_dt = float(s.state.dt.numpy()[0])     # 0 on CUDA: the graph's steps past the end time have dt = 0
     return dict(particles=s.n, fluid_particles=s.n_fluid, steps=steps, t=s.time_now(),
-                mean_dt_us=1e6 * s.time_now() / max(steps, 1), last_dt_us=1e6 * float(s.state.dt.numpy()[0]),
+                mean_dt_us=1e6 * s.time_now() / max(steps, 1), last_dt_us=1e6 * last_dt if last_dt > 0 else None,
                 wall_s=t2 - t0, timed_steps=timed_steps, timed_wall_s=timed_wall,
                 wall_per_sim_s=timed_wall / max(s.time_now() - WARMUP_FRACTION * end, 1e-12),
                 rate=s.n * timed_steps / timed_wall, fluid_rate=s.n_fluid * timed_steps / timed_wall,
