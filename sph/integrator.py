@@ -73,7 +73,11 @@ def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Partic
         C.dt[0] = d
         dc = prm.cfl * C.dt_min[0]
         if stale != 0 and C.err[0] == 0 and t0 < prm.end_time:
-            raise_error(C, ERR_SKIN, -1, wp.vec3(0.0, 0.0, 0.0))
+            k = C.rebuild_flag[0] - 2              # the particle that set the flag (corrector), if one did
+            if k >= 0:
+                raise_error(C, ERR_SKIN, k, P.pos[k])
+            else:
+                raise_error(C, ERR_SKIN, -1, wp.vec3(0.0, 0.0, 0.0))
         elif d == 0.0 and C.err[0] == 0 and t0 < prm.end_time:
             raise_error(C, ERR_DT, -1, wp.vec3(dc, 0.0, 0.0))
     if d == 0.0:
@@ -190,7 +194,7 @@ def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: w
     store(P, i, p, v1, r, tait_pressure(r, mat))
     dx = p - L.pos_build[i]
     if wp.dot(dx, dx) > prm.disp_rebuild * prm.disp_rebuild:
-        C.rebuild_flag[0] = 1
+        C.rebuild_flag[0] = i + 2      # nonzero: rebuild; which particle (any of them), for the skin guard's message
 
 
 @wp.kernel

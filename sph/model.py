@@ -183,7 +183,7 @@ class Clock:
     step: wp.array(dtype=int)
     """[1] steps done"""
     rebuild_flag: wp.array(dtype=int)
-    """[1] 1: the lists must be rebuilt"""
+    """[1] nonzero: the lists must be rebuilt (i + 2: particle i moved past half the skin; 1: no particle named)"""
     n_rebuilds: wp.array(dtype=int)
     """[1] list builds so far"""
     err: wp.array(dtype=int)

@@ -142,3 +142,21 @@ def test_collapsed_time_step_stops_the_run_where_it_happened():
         s.run_steps(2)
     assert s.time_now() == 0.0
     np.testing.assert_array_equal(s.state.pos.numpy(), pos0)
+
+
+def test_skin_guard_names_the_particle_that_moved_past_the_skin():
+    """Fixed-interval rebuilds (the CUDA-graph mode) with a skin too thin for them: the guard stops the run and
+    says where (a particle and its position), not only when (the hard campaign's mDBC rolls on CUDA stopped
+    with 'global')."""
+    import re
+
+    import pytest
+
+    a = 0.05
+    case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
+    cfg = sph.RunConfig.flat(dim=2, dp=a / 10, coefsound=20.0, device="cpu", progress=False, rebuild="40",
+                             skin_h=0.01)
+    s = sph.Solver(case, cfg)
+    with pytest.raises(sph.SimulationError, match="moved more than the Verlet skin") as e:
+        s.advance_to(0.05)
+    assert re.search(r"particle \d+ at \(x, y, z\) = \(", str(e.value)), str(e.value)
