@@ -6,6 +6,7 @@
 ``python -m sloshing metrics <candidate.nc> <reference.nc> --t-start S --t-end S [--period S] [--clip]``
 ``python -m sloshing plot <a.nc> [<b.nc> ...] --out fig.png [--names A B] [--reference A] [--window S E]
 [--xlim S E] [--probes P1 P2]``  pressure (and wave-probe) histories of probe files, overlaid
+``python -m sloshing speed-error <comparison.csv> [...] --out fig.png [--table t.csv]``  wall time against error
 """
 
 from __future__ import annotations
@@ -129,6 +130,29 @@ def plot(files: list[str], out: str, names: list[str] | None = None, reference: 
     print(f"wrote {out}")
 
 
+def speed_error_figure(metrics_csvs: list[str], out: str, table_out: str | None = None) -> None:
+    """``python -m sloshing speed-error``: the workflow's speed-against-error table and figure (rule speed_vs_error)
+    from chosen comparison CSVs, e.g. one comparison of a campaign whose other runs are not made yet. Both
+    outputs are checked before the work and written whole or not at all."""
+    from pathlib import Path
+
+    from sloshing import outputs, plots, speed_error
+
+    if Path(out).suffix.lower() != ".png":
+        raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
+    table_out = table_out or str(Path(out).with_suffix(".csv"))
+    for f in metrics_csvs:
+        if not Path(f).is_file():
+            raise FileNotFoundError(f"no comparison CSV {f}")
+    outputs.check_target(out)
+    outputs.check_target(table_out)
+    table = speed_error.table(list(metrics_csvs))
+    with outputs.replacing(table_out) as tmp:
+        table.to_csv(tmp, index=False)
+    plots.speed_vs_error(table, out)
+    print(f"wrote {out} and {table_out}")
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m sloshing", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -157,6 +181,10 @@ def main(argv: list[str] | None = None) -> int:
     o.add_argument("--window", type=float, nargs=2, default=None, metavar=("S", "E"), help="shade a metric window (s)")
     o.add_argument("--xlim", type=float, nargs=2, default=None, metavar=("S", "E"), help="time axis span (s)")
     o.add_argument("--probes", nargs="+", default=None, help="only these pressure probes (default: all)")
+    e = sub.add_parser("speed-error", help="wall time against error of the runs of comparison CSVs (rule compare's)")
+    e.add_argument("metrics", nargs="+", help="comparison CSVs (results/<campaign>/metrics/<comparison>.csv)")
+    e.add_argument("--out", required=True, help="figure (PNG)")
+    e.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
     args = p.parse_args(argv)
 
     with one_line_errors():
@@ -175,6 +203,8 @@ def main(argv: list[str] | None = None) -> int:
             motion.series(scene.load(args.scene), dt_s=args.dt).to_csv(args.out)
         elif args.cmd == "plot":
             plot(args.files, args.out, args.names, args.reference, args.window, args.xlim, args.probes)
+        elif args.cmd == "speed-error":
+            speed_error_figure(args.metrics, args.out, args.table)
         elif args.cmd == "metrics":
             from sloshing import campaign, probes
 

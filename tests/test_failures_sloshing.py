@@ -22,6 +22,8 @@ import pytest
 from sloshing import cli, probes, scene
 from tests.cli_helpers import run_main
 
+REF_METRICS = os.path.join(os.path.dirname(__file__), "..", "docs", "results", "reference", "metrics_p25-sway.csv")
+
 SCENE = "p25-sway-1.08hz-6.52mm"
 HEADER = "time_s,x_m,z_m,theta_deg\n"
 GOOD_ROWS = "".join(f"{t:g},0,0,0\n" for t in np.arange(0, 2.001, 0.5))  # 0 .. 2 s, at rest
@@ -174,6 +176,11 @@ CASES = [
     ("plot-unknown-probe", lambda d: P + [f"{d}/ref.nc", "--probes", "P9", "--out", f"{d}/fig.png"], 2, "no probe P9", False),
     ("plot-partial-file", lambda d: P + [f"{d}/part.nc", "--out", f"{d}/fig.png"], 2, "a partial result", False),
     ("plot-out-directory", lambda d: P + [f"{d}/ref.nc", "--out", str(d)], 2, "must end in .png", False),
+    # --- speed-error: the comparison CSVs of rule compare (a committed one: docs/results/reference)
+    ("speed-error-ok", lambda d: ["speed-error", REF_METRICS, "--out", f"{d}/fig.png"], 0, "wrote", True),
+    ("speed-error-missing-csv", lambda d: ["speed-error", f"{d}/none.csv", "--out", f"{d}/fig.png"], 2,
+     "no comparison CSV", False),
+    ("speed-error-not-png", lambda d: ["speed-error", REF_METRICS, "--out", f"{d}/fig.svg"], 2, "must end in .png", False),
 ]
 
 
@@ -203,8 +210,9 @@ def test_bad_input_table(case, tmp_path, capsys):
         assert (tmp_path / "full").is_char_device()
     if name.startswith("motion-ok"):
         assert (tmp_path / argv[-1]).is_file()
-    if name.startswith("plot"):
+    if name.startswith(("plot", "speed-error")):
         assert (tmp_path / "fig.png").is_file() == (status == 0)
+        assert (tmp_path / "fig.csv").is_file() == (status == 0 and name.startswith("speed-error"))
         assert not any(p.name.endswith((".part", ".previous")) for p in tmp_path.rglob("*"))
 
 
