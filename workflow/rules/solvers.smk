@@ -15,7 +15,10 @@ rule openfoam_run:
     params:
         spec=run_spec,
         case_dir=lambda wc: f"results/{wc.campaign}/openfoam/{wc.run}/case",
-    threads: 2
+    # one MPI rank unless a profile says more (slurm: 16, ci: 2): on a 2-core box an interFoam job then runs beside
+    # an SPH job or another mesh instead of waiting for both cores (two ranks on shared cores ran 3x slower than
+    # one, openfoam_cases/TIMINGS.md)
+    threads: 1
     resources:
         mem_mb=4000,
         runtime=600,
