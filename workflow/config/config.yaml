@@ -110,11 +110,11 @@ campaigns:
     comparisons:
       - {name: p25-sway, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-2mm, p25-sway-of3d-3mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-sway-sph2d-1.6mm-air, p25-sway-sph2d-0.8mm-air, p25-sway-sph2d-0.8mm-mokos, p25-sway-sph3d-1.6mm]}
-      # Table 4's particle-spacing study at the coarse end, made by the batch gpu-2d-coarse alone (one GPU call,
-      # resumable): the SPH dp series against the interFoam meshes and their GCI band, before the fine runs exist
+      # Table 4's particle-spacing study in 2D (the batch gpu-2d-coarse and the 0.8 mm run alone, a few GPU calls):
+      # the SPH dp series against the interFoam meshes and their GCI band, before the rest of the fine runs exist
       - {name: p25-sway-dp, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm,
-                      p25-sway-sph2d-1.6mm, p25-sway-sph2d-1.6mm-air]}
+                      p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-1.6mm-air]}
       - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p25-roll-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-mokos]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
@@ -131,8 +131,9 @@ campaigns:
     sph_batches:
       gpu-2d-coarse: [p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm, p25-sway-sph2d-1.6mm,
                       p25-sway-sph2d-1.6mm-air]
+      # p25-sway-sph2d-0.8mm runs alone (rule sph_run: 440 s on an H100, one call), the finest point of p25-sway-dp
       gpu-2d-fine:
-        [p25-sway-sph2d-0.8mm, p25-sway-sph2d-0.8mm-mdbc, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40,
+        [p25-sway-sph2d-0.8mm-mdbc, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40,
          p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm,
          p25-sway-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-air]
       gpu-2d-mokos: [p25-sway-sph2d-0.8mm-mokos, p25-roll-sph2d-0.8mm-mokos, p50-sway-sph2d-0.8mm-mokos,
