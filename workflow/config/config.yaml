@@ -15,7 +15,7 @@ campaigns:
       - {name: pulse, reference: pulse-of-6mm, candidates: [], window_s: [1.2, 6.0], frequency_check: true}
 
   quick:
-    description: "Default campaign, <= 20 min on 2 CPU cores: 25 % sway near resonance by interFoam at three meshes and by 2D SPH on the CPU."
+    description: "Default campaign, <= 20 min on 2 CPU cores: 25 % sway near resonance by interFoam at three meshes and by 2D SPH on the CPU, single phase and with air (the cheap riemann model)."
     runs:
       rest-of-5mm:   {solver: openfoam, scene: p50-rest, dim: 2, resolution_m: 0.005, end_time_s: 1.0}
       pulse-of-5mm:  {solver: openfoam, scene: p25-sway-pulse, dim: 2, resolution_m: 0.005, end_time_s: 8.0}
