@@ -75,7 +75,7 @@ def gci_section(g: pd.DataFrame) -> str:
 
 
 STABILITY_COLUMNS = ["run", "scene", "solver", "dim", "resolution_m", "variant", "reached_end", "end_time_s", "t_reached_s",
-                     "n_steps", "wall_time_s", "device", "set_aside_particles", "set_aside_first", "state", "error"]
+                     "n_steps", "wall_time_s", "device", "set_aside_particles", "set_aside_first", "skin_overruns", "state", "error"]
 
 
 def stability_section(t: pd.DataFrame) -> str:
@@ -88,6 +88,7 @@ def stability_section(t: pd.DataFrame) -> str:
     view = view.rename(columns={"reached_end": "reached end", "t_reached_s": "t reached (s)",
                                            "end_time_s": "end (s)", "set_aside_particles": "particles set aside",
                                            "set_aside_first": "first set aside",
+                                           "skin_overruns": "lists rebuilt early (skin overruns)",
                                            "error": "where it stopped and why"})
     head = "".join(f'<th class="l">{html.escape(str(c))}</th>' for c in view.columns)
     body = "".join("<tr>" + "".join(f'<td class="l">{v if c == "reached end" else _fmt(v)}</td>' for c, v in r.items())

@@ -74,6 +74,7 @@ class RunStatus:
     n_elements: int | None = None  # cells or particles
     set_aside_particles: int | None = None  # SPH: stray particles set aside (probe attribute), else None
     set_aside_first: str = ""  # SPH: where, when and why the first was set aside (probe attribute)
+    skin_overruns: int | None = None  # SPH: neighbour lists rebuilt early after a skin overrun (probe attribute)
     error: str = ""  # one line: why it stopped (with where and when, as the solver said it)
     t_stop_s: float | None = None  # simulated time of the stop named in the error
     step_stop: int | None = None  # step of the stop named in the error
@@ -97,7 +98,7 @@ SCHEMA = {
         "resolution_m": {"type": "number", "exclusiveMinimum": 0}, "end_time_s": {"type": "number", "exclusiveMinimum": 0},
         "variant": {"type": "string"}, "state": {"enum": list(STATES)}, "reached_end": {"type": "boolean"},
         "t_reached_s": _NUM, "n_steps": _INT, "wall_time_s": _NUM, "device": {"type": "string"}, "n_elements": _INT,
-        "set_aside_particles": _INT, "set_aside_first": {"type": "string"}, "error": {"type": "string"}, "t_stop_s": _NUM, "step_stop": _INT,
+        "set_aside_particles": _INT, "set_aside_first": {"type": "string"}, "skin_overruns": _INT, "error": {"type": "string"}, "t_stop_s": _NUM, "step_stop": _INT,
         "started_utc": {"type": "string"}, "finished_utc": {"type": "string"}, "extra": {"type": "object"},
     },
 }
@@ -221,6 +222,8 @@ class recording:
                     t_reached_s=float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else None)
         if "set_aside_particles" in a:
             self.update(set_aside_particles=int(a["set_aside_particles"]), set_aside_first=str(a.get("set_aside_first", "")))
+        if "skin_overruns" in a:
+            self.update(skin_overruns=int(a["skin_overruns"]))
         self._complete = bool(int(a.get("complete", 1)))
 
     def __enter__(self) -> "recording":
@@ -279,6 +282,8 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
         if "set_aside_particles" in a:
             st.set_aside_particles = int(a["set_aside_particles"])
             st.set_aside_first = str(a.get("set_aside_first", ""))
+        if "skin_overruns" in a:
+            st.skin_overruns = int(a["skin_overruns"])
     if error is None:
         st.state, st.reached_end = "complete", ds is None or bool(int(ds.attrs.get("complete", 1)))
         if not st.reached_end:
@@ -296,16 +301,18 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
 
 
 COLUMNS = ["run", "scene", "solver", "dim", "resolution_m", "variant", "state", "reached_end", "end_time_s",
-           "t_reached_s", "n_steps", "wall_time_s", "device", "n_elements", "set_aside_particles", "set_aside_first", "error"]
+           "t_reached_s", "n_steps", "wall_time_s", "device", "n_elements", "set_aside_particles", "set_aside_first", "skin_overruns", "error"]
 
 
 def stability_table(records: list[RunStatus]) -> pd.DataFrame:
     """The stability table, one row per run (case x solver x resolution x variant), in the order given.
-    ``set_aside_particles`` / ``set_aside_first`` are kept only when some record has them."""
+    ``set_aside_particles`` / ``set_aside_first`` (and ``skin_overruns``) are kept only when some record has them."""
     df = pd.DataFrame([r.as_dict() for r in records], columns=[f.name for f in fields(RunStatus)])
     df = df.reindex(columns=COLUMNS)
     if df["set_aside_particles"].isna().all():
         df = df.drop(columns=["set_aside_particles", "set_aside_first"])
+    if df["skin_overruns"].isna().all():
+        df = df.drop(columns=["skin_overruns"])
     return df
 
 

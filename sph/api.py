@@ -49,6 +49,8 @@ def to_dataset(solver: Solver, complete: bool = True):
                      air_isolated_policy=air_isolated_policy(c, solver.case),
                      air_isolated_events=solver.air_isolated_count())
     extra["set_aside_particles"] = solver.set_aside_count()     # stray fluid particles (sph/integrator.py)
+    extra["skin_overruns"] = solver.skin_overruns                # lists rebuilt early (Solver.recover_skin_overrun)
+    extra["rebuild_every_final"] = solver.rebuild_every or 0     # fixed rebuild interval at the end [steps]; 0 adaptive
     if extra["set_aside_particles"]:
         extra["set_aside_first"] = solver.set_aside_first()
     names, elevation = solver.wave_series()

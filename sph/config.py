@@ -71,6 +71,10 @@ class Numerics:
     """list rebuild: 'auto' (CPU adaptive, CUDA fixed interval + skin guard), 'conditional', or an interval"""
     fallback_rebuild_every: int | None = None
     """CUDA graphs' fixed rebuild interval (None: NBR_CUDA[dim]) [steps]"""
+    skin_overrun: Literal["rebuild", "abort"] = "rebuild"
+    """fixed-interval rebuilds, a particle past 0.4 of the skin before its rebuild while none has moved half of it
+    (no pair missing yet): 'rebuild' (rebuild now, halve the interval, go on; counted in the probe file's
+    skin_overruns) or 'abort' (stop). Past half the skin the run always stops [-]"""
     max_neighbours: int | None = None
     """list capacity per particle (None: from the lattice density)"""
     sort_every: int = 2000

@@ -25,10 +25,11 @@ from __future__ import annotations
 import warp as wp
 
 from .eos import Material, tait_pressure
-from .model import (ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, ERR_STRAYS, Clock, Lists, Params,
-                    Particles, Rates, density_band, pack_pr, pack_vp, raise_error, record_event)
+from .model import (ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, ERR_SKIN_OVERRUN, ERR_STRAYS, SKIN_BROKEN,
+                    Clock, Lists, Params, Particles, Rates, density_band, pack_pr, pack_vp, raise_error, record_event)
 
 KIND_ASIDE = wp.constant(2)
+SKIN_BROKEN_W = wp.constant(SKIN_BROKEN)
 PARK = wp.constant(wp.vec3(1.0e3, 1.0e3, 1.0e3))   # where set-aside particles wait [m]: far from any tank
 from .motion import Motion, motion_sample_dq, motion_sample_q, rigid_inv, rigid_pos, rigid_vel
 
@@ -61,8 +62,9 @@ def store(P: Particles, i: int, p: wp.vec3, v: wp.vec3, r: float, prs: float):
 def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Particles, R: Rates, C: Clock,
               check_skin: int):
     """Half step (module doc). Also finalises dt (every thread evaluates step_dt; thread 0 stores it and
-    records a collapsed dt, or, with check_skin in fixed-interval rebuild mode, a particle that moved
-    beyond the skin before its scheduled rebuild)."""
+    records a collapsed dt, or, with check_skin in fixed-interval rebuild mode, a particle that moved past
+    Params.disp_rebuild before its scheduled rebuild: ERR_SKIN_OVERRUN while no particle has moved half the skin,
+    so that no pair can be missing yet and the host may rebuild and go on (Numerics.skin_overrun), else ERR_SKIN)."""
     i = wp.tid()
     stale = int(0)
     if check_skin != 0 and C.rebuild_flag[0] != 0:
@@ -73,11 +75,16 @@ def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Partic
         C.dt[0] = d
         dc = prm.cfl * C.dt_min[0]
         if stale != 0 and C.err[0] == 0 and t0 < prm.end_time:
-            k = C.rebuild_flag[0] - 2              # the particle that set the flag (corrector), if one did
+            f = C.rebuild_flag[0]
+            code = ERR_SKIN_OVERRUN
+            if f >= SKIN_BROKEN_W:
+                code = ERR_SKIN
+                f = f - SKIN_BROKEN_W
+            k = f - 2                              # the particle that set the flag (corrector), if one did
             if k >= 0:
-                raise_error(C, ERR_SKIN, k, P.pos[k])
+                raise_error(C, code, k, P.pos[k])
             else:
-                raise_error(C, ERR_SKIN, -1, wp.vec3(0.0, 0.0, 0.0))
+                raise_error(C, code, -1, wp.vec3(0.0, 0.0, 0.0))
         elif d == 0.0 and C.err[0] == 0 and t0 < prm.end_time:
             raise_error(C, ERR_DT, -1, wp.vec3(dc, 0.0, 0.0))
     if d == 0.0:
@@ -193,8 +200,12 @@ def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: w
             r = P.rho_n[i]        # mDBC: the fitted density holds through the step (refit at the next step)
     store(P, i, p, v1, r, tait_pressure(r, mat))
     dx = p - L.pos_build[i]
-    if wp.dot(dx, dx) > prm.disp_rebuild * prm.disp_rebuild:
-        C.rebuild_flag[0] = i + 2      # nonzero: rebuild; which particle (any of them), for the skin guard's message
+    d2 = wp.dot(dx, dx)
+    if d2 > prm.disp_rebuild * prm.disp_rebuild:
+        flag = i + 2                   # nonzero: rebuild; which particle (the largest flag), for the skin guard's message
+        if d2 > prm.disp_exact * prm.disp_exact:
+            flag = flag + SKIN_BROKEN_W    # past half the skin: a pair may be missing from the list
+        wp.atomic_max(C.rebuild_flag, 0, flag)
 
 
 @wp.kernel

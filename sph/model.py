@@ -57,6 +57,8 @@ class Params:
     """Verlet list radius 2h + skin [m]"""
     disp_rebuild: float
     """rebuild once a particle moved more than this since the last build [m]"""
+    disp_exact: float
+    """half the skin: while every particle moved less than this since the build, no pair is missing [m]"""
     max_nbr: int
     """list capacity per particle"""
     nbr_transposed: int
@@ -183,7 +185,8 @@ class Clock:
     step: wp.array(dtype=int)
     """[1] steps done"""
     rebuild_flag: wp.array(dtype=int)
-    """[1] nonzero: the lists must be rebuilt (i + 2: particle i moved past half the skin; 1: no particle named)"""
+    """[1] nonzero: the lists must be rebuilt (i + 2: particle i moved past Params.disp_rebuild, + SKIN_BROKEN once
+    one moved past Params.disp_exact; 1: no particle named)"""
     n_rebuilds: wp.array(dtype=int)
     """[1] list builds so far"""
     err: wp.array(dtype=int)
@@ -284,14 +287,17 @@ ERR_NBR_OVERFLOW = 5
 ERR_SKIN = 6
 ERR_AIR_ISOLATED = 7
 ERR_STRAYS = 8
+ERR_SKIN_OVERRUN = 9      # recoverable (Numerics.skin_overrun): the lists are stale but still hold every pair
+SKIN_BROKEN = 1 << 30     # added to Clock.rebuild_flag once a particle moved past disp_exact (a pair may be missing)
 ERR_TEXT = {
     ERR_NAN: "non-finite position/velocity/density",
     ERR_DENSITY: "fluid density outside the allowed band",
     ERR_LEFT_TANK: "a fluid particle left the tank",
     ERR_DT: "time step collapsed",
     ERR_NBR_OVERFLOW: "neighbour list overflow (raise max_neighbours)",
-    ERR_SKIN: "a particle moved more than the Verlet skin between scheduled rebuilds",
+    ERR_SKIN: "a particle moved more than half the Verlet skin between scheduled rebuilds (a pair may be missing)",
     ERR_AIR_ISOLATED: "an air particle entered the water body (two-phase: no air neighbour within 2h)",
+    ERR_SKIN_OVERRUN: "a particle moved past 0.4 of the Verlet skin before the scheduled rebuild (no pair missed)",
     ERR_STRAYS: "more stray fluid particles set aside than stray_max_fraction allows (a blow-up, not a stray); "
                 "the last",
 }

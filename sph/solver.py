@@ -35,7 +35,7 @@ from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, NBR_CPU, NBR_CUDA, RunCo
 from .eos import MaterialSpec, density_from_pressure_np, hydrostatic_density_np, material_table
 from .geometry import Case, InputError, check_resolution, generate_particles, inward_planes
 from .kernels import alpha_d, smoothing_length
-from .model import ERR_TEXT, Model, Params, State
+from .model import ERR_SKIN_OVERRUN, ERR_TEXT, Model, Params, State
 from .motion import make_motion, static_motion
 from .schemes import SCHEMES
 
@@ -265,6 +265,7 @@ def make_params(case: Case, cfg: RunConfig, h: float, c0: float, lp: ListPolicy,
     prm.gravity = wp.vec3(0.0, 0.0, -case.gravity)
     prm.r_list = lp.r_list
     prm.disp_rebuild = 0.4 * lp.skin_h * h
+    prm.disp_exact = 0.5 * lp.skin_h * h
     prm.max_nbr = lp.max_nbr
     prm.nbr_transposed = 1 if lp.transposed else 0
     prm.rho_lo = nu.rho_band
@@ -445,6 +446,7 @@ class Solver:
         if self.lanes > 1 and config.tuning.lane_sums == "scratch":
             self._lane_part = wp.zeros(n * self.lanes, dtype=SCHEMES[scheme].vec_sums, device=dev)
         self.rebuild_every = rebuild_schedule(config, dev, lp.fallback_rebuild_every)
+        self.skin_overruns = 0        # overruns the lists were rebuilt for (check_error, Numerics.skin_overrun)
         self._graph = None
         self._graph_steps = 0
         self.stream = None            # a CUDA stream of its own (sph.batch), else the device's current stream
@@ -669,7 +671,9 @@ class Solver:
     def steps_done(self) -> int:
         return int(self.state.step.numpy()[0])
 
-    def check_error(self):
+    def check_error(self) -> bool:
+        """Raise SimulationError (where and when) on a recorded error; True when it was a skin overrun that
+        this call repaired (recover_skin_overrun), False when there was none."""
         err = self.state.err.numpy()
         if err[0] != 0:
             code, idx, step = int(err[1]), int(err[2]), int(err[3])
@@ -677,7 +681,31 @@ class Solver:
             t = float(self.state.err_time.numpy()[0])
             where = _particle_at(idx, p) if idx >= 0 else \
                 f"dt = {p[0]:.3g} s" if code == 4 else "global"
+            if code == ERR_SKIN_OVERRUN and self.cfg.numerics.skin_overrun == "rebuild":
+                self.recover_skin_overrun(f"t = {t:.6f} s, step {step}; {where}")
+                return True
             raise SimulationError(f"blow-up at t = {t:.6f} s, step {step}: {ERR_TEXT.get(code, code)}; {where}")
+        return False
+
+    def recover_skin_overrun(self, where: str) -> None:
+        """Fixed-interval rebuilds (CUDA graphs): a particle moved past 0.4 of the skin before its scheduled rebuild
+        while none had moved half of it (the predictor checked), so the list still held every pair within 2h and
+        nothing has advanced since (dt = 0 from that step on). Rebuild the lists now, halve the interval (a
+        recapture on CUDA) and go on: the answer is that of a run with rebuilds at the right moments. At an
+        interval of 1 the lists are rebuilt every step and no overrun can happen."""
+        with self.stream_scope():
+            wp.synchronize_device(self.device)
+            fluid = self.state.kind.numpy() == 0
+            speed = float(np.linalg.norm(self.state.vel.numpy()[fluid], axis=1).max(initial=0.0))
+            self.state.err.zero_()
+            self.rebuild_lists()
+        old = self.rebuild_every
+        self.rebuild_every = max(1, old // 2)
+        self.skin_overruns += 1
+        self._graph = None           # recapture with the new interval
+        print(f"[sph] note: {where}: moved past 0.4 of the skin in fewer than {old} steps (fastest fluid particle "
+              f"{speed:.3g} m/s = {speed / self.c0:.3f} c0); lists rebuilt, rebuilding every {self.rebuild_every} step(s) from here",
+              file=sys.stderr, flush=True)
 
     def stream_scope(self):
         """The context in which this solver's work is issued: its own CUDA stream when it has one (sph.batch:
@@ -717,9 +745,9 @@ class Solver:
     def poll(self, t_sim: float, t_target: float) -> float:
         """Host check after a round of enqueued steps: raise SimulationError on a blow-up (where and when) or
         on no progress; return the device time."""
-        self.check_error()
+        repaired = self.check_error()
         t_new = self.time_now()
-        if t_new <= t_sim and t_new < t_target - 1e-12:
+        if t_new <= t_sim and t_new < t_target - 1e-12 and not repaired:
             self.check_error()
             raise SimulationError(f"no progress at t = {t_new:.6f} s (dt = 0)")
         return t_new
@@ -909,7 +937,8 @@ class Solver:
             wp.synchronize_device(self.device)
         data = {k: getattr(self.state, k).numpy() for k in State.CHECKPOINT}
         data["fingerprint"] = np.array(json.dumps(self.fingerprint()))
-        data["host"] = np.array([self.host_steps, self.wall_time if wall_time_s is None else wall_time_s])
+        data["host"] = np.array([self.host_steps, self.wall_time if wall_time_s is None else wall_time_s,
+                                 self.rebuild_every or 0, self.skin_overruns])
         data["snapshot_times"] = np.array([[sn.request_s, sn.time_s] for sn in self.snapshots], dtype=np.float64
                                           ).reshape(-1, 2)
         for i, sn in enumerate(self.snapshots):
@@ -934,8 +963,11 @@ class Solver:
                                  f"{mine.get(k)!r} here")
         for k in State.CHECKPOINT:
             getattr(self.state, k).assign(data[k])
-        hs, wall = data["host"]
-        self.host_steps, self.wall_time = int(hs), float(wall)
+        host = data["host"]
+        self.host_steps, self.wall_time = int(host[0]), float(host[1])
+        if len(host) >= 4:               # the interval as skin overruns left it (recover_skin_overrun)
+            self.rebuild_every = int(host[2]) or None
+            self.skin_overruns = int(host[3])
         import sloshing.probes
 
         self.snapshots = [sloshing.probes.Snapshot(float(req), float(t), *data[f"snapshot_{i}"])
@@ -994,6 +1026,8 @@ class Solver:
                 f"t = {self.time_now():.4f} s, wall {self.wall_time:.1f} s, {rate:.3e} particle-steps/s "
                 f"({self.n_fluid * steps / max(self.wall_time, 1e-9):.3e} fluid), "
                 f"{int(self.state.n_rebuilds.numpy()[0])} list rebuilds, {self.lanes} lane(s)/particle, device {self.device}"
+                + (f"; {self.skin_overruns} skin overrun(s) repaired, rebuilding every {self.rebuild_every} step(s) at the end"
+                   if self.skin_overruns else "")
                 + (f"; {self.set_aside_count()} stray particle(s) set aside (first: {self.set_aside_first()})"
                    if self.set_aside_count() else "")
                 + (f"; two-phase {self.two_phase_model}: {self.n_water} water, {self.n_air} air particles, "

@@ -120,7 +120,8 @@ def test_fixed_interval_rebuild_matches_adaptive():
 
 
 def test_skin_guard_stops_a_stale_list():
-    # with a fixed interval, a particle moving beyond the skin before the rebuild is a blow-up, not silence
+    # with a fixed interval, a particle past half the skin before the rebuild (a pair may be missing) is a
+    # blow-up, not silence, whatever skin_overrun says
     s = _dam(1000)
     s.run_steps(2)
     pos = s.state.pos.numpy()
@@ -145,8 +146,8 @@ def test_collapsed_time_step_stops_the_run_where_it_happened():
 
 
 def test_skin_guard_names_the_particle_that_moved_past_the_skin():
-    """Fixed-interval rebuilds (the CUDA-graph mode) with a skin too thin for them: the guard stops the run and
-    says where (a particle and its position), not only when (the hard campaign's mDBC rolls on CUDA stopped
+    """Fixed-interval rebuilds (the CUDA-graph mode) with a skin too thin for them and skin_overrun 'abort': the
+    guard stops the run and says where (a particle and its position), not only when (the hard campaign's mDBC rolls on CUDA stopped
     with 'global')."""
     import re
 
@@ -155,8 +156,47 @@ def test_skin_guard_names_the_particle_that_moved_past_the_skin():
     a = 0.05
     case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
     cfg = sph.RunConfig.flat(dim=2, dp=a / 10, coefsound=20.0, device="cpu", progress=False, rebuild="40",
-                             skin_h=0.01)
+                             skin_h=0.01, skin_overrun="abort")
     s = sph.Solver(case, cfg)
-    with pytest.raises(sph.SimulationError, match="moved more than the Verlet skin") as e:
+    with pytest.raises(sph.SimulationError, match="skin before the scheduled rebuild") as e:
         s.advance_to(0.05)
     assert re.search(r"particle \d+ at \(x, y, z\) = \(", str(e.value)), str(e.value)
+
+
+def test_skin_overrun_is_repaired_with_the_flow_of_timely_rebuilds():
+    """Fixed-interval rebuilds far too rare for the flow (every 40 steps: a particle may move 0.4 skin_h h = 0.12 h
+    in 39 steps of dt <= 0.2 h / c0 only below 0.015 c0 = 0.2 m/s here, and the dam-break front runs at ~1 m/s):
+    each overrun is caught while no particle has moved half the skin, so the list still holds every pair; the
+    lists are rebuilt, the interval halved and the run goes on. The flow must be the adaptive run's to round-off
+    (same tolerance as the fixed-interval test above), and the overruns are counted. With skin_overrun =
+    'abort' the first overrun stops the run and says so."""
+    t_end = 0.06
+    s1, s2 = _dam("auto"), _dam(40)
+    s1.advance_to(t_end)
+    s2.advance_to(t_end)
+    assert s2.skin_overruns >= 1 and s2.rebuild_every < 40
+    assert s1.steps_done() == s2.steps_done()
+    np.testing.assert_allclose(s1.state.pos.numpy(), s2.state.pos.numpy(), atol=1e-5)
+    a = 0.05
+    case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
+    s3 = sph.Solver(case, sph.RunConfig.flat(dim=2, dp=a / 10, coefsound=20.0, device="cpu", progress=False,
+                                             rebuild=40, sort_every=0, skin_overrun="abort"))
+    with pytest.raises(sph.SimulationError, match="moved past 0.4 of the Verlet skin before the scheduled rebuild"):
+        s3.advance_to(t_end)
+
+
+def test_skin_overrun_state_survives_a_restart(tmp_path):
+    """The interval an overrun left and the overrun count travel in the restart file, so that a resumed run
+    rebuilds when the uninterrupted one does (CPU: bit for bit)."""
+    f = str(tmp_path / "r.npz")
+    s1 = _dam(40)
+    s1.advance_to(0.03)
+    assert s1.skin_overruns >= 1
+    s1.save_checkpoint(f)
+    s1.advance_to(0.05)
+    s2 = _dam(40)
+    s2.load_checkpoint(f)
+    assert (s2.rebuild_every, s2.skin_overruns) != (40, 0)
+    s2.advance_to(0.05)
+    assert (s2.rebuild_every, s2.skin_overruns) == (s1.rebuild_every, s1.skin_overruns)
+    np.testing.assert_array_equal(s1.state.pos.numpy(), s2.state.pos.numpy())
