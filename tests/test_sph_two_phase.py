@@ -522,14 +522,19 @@ def test_p25_roll_survives_with_air_mokos():
 @pytest.mark.skipif(not HAS_CUDA, reason="needs a CUDA device")
 @pytest.mark.parametrize("model", ["riemann", "mokos"])
 def test_two_phase_cpu_and_cuda_agree(model):
-    """Closed two-phase box, 100 steps, sort_every 0, graph 2 x 50 (docs Sec. 5.5; as tests/test_sph_devices.py)."""
+    """Closed two-phase box, sort_every 0, graphs of 50 steps (docs Sec. 5.5; as tests/test_sph_devices.py), at
+    the single-phase tolerance. mokos after 100 steps; riemann after 50: its air next to a DBC wall amplifies
+    round-off about 10x per 15 steps (docs Sec. 6.2: two CPU runs that differ only in summation order, 1 lane
+    against 4, differ in velocity by 1.2e-6 m/s after 50 steps and 9.3e-3 m/s after 100), so at 100 steps no
+    device can agree with the CPU better than the CPU agrees with itself; 50 steps test the kernels."""
+    steps = 50 if model == "riemann" else 100
     out = {}
     for dev in ("cpu", "cuda:0"):
         case, s = _two_phase_box(device=dev, two_phase=model, steps_per_graph=50)
-        s.run_steps(100)
+        s.run_steps(steps)
         out[dev] = (s.time_now(), s.steps_done(), s.particles())
     (tc, nc, Pc), (tg, ng, Pg) = out["cpu"], out["cuda:0"]
-    assert nc == ng and abs(tc - tg) < 1e-6 * tc
+    assert nc == ng == steps and abs(tc - tg) < 1e-6 * tc
     np.testing.assert_allclose(Pg["pos"], Pc["pos"], atol=2e-6)
     for m, rho0 in ((0, 998.2), (1, 1.204)):
         sel = Pc["mat"] == m
