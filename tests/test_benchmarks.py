@@ -65,3 +65,27 @@ def test_gpu_session_driver_parses_and_refuses_an_unknown_phase(tmp_path):
     assert subprocess.run(["bash", "-n", str(script)]).returncode == 0
     r = subprocess.run(["bash", str(script), "nosuchphase"], cwd=ROOT, capture_output=True, text=True, timeout=30)
     assert r.returncode == 2 and "unknown phase" in r.stderr
+
+
+@pytest.mark.parametrize("args, says", [(["--grid", "4:0.004"], "dim must be 2 or 3"),
+                                        (["--grid", "2-0.004"], "DIM:CELL_M"),
+                                        (["--grid", "2:0.004", "--end-time", "0"], "--end-time must be > 0")])
+def test_openfoam_ranks_refuses_bad_input_before_any_run(tmp_path, args, says):
+    out = tmp_path / "r.json"
+    r = _run([str(ROOT / "benchmarks/openfoam_ranks.py"), *args, "--out", str(out)], tmp_path, timeout=60)
+    assert r.returncode == 2 and says in r.stderr and not out.exists()
+
+
+def test_openfoam_ranks_writes_a_row_per_rank_count(tmp_path):
+    """A tiny real run (2D 10 mm, 0.02 s): one row per rank count with the speed-up against 1 rank."""
+    import shutil
+
+    if shutil.which("interFoam") is None:
+        pytest.skip("interFoam not installed")
+    out = tmp_path / "r.json"
+    r = _run([str(ROOT / "benchmarks/openfoam_ranks.py"), "--grid", "2:0.01", "--end-time", "0.02", "--ranks", "1",
+              "--out", str(out)], tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = json.loads(out.read_text())["runs"]
+    assert [(x["dim"], x["ranks"]) for x in rows] == [(2, 1)]
+    assert rows[0]["steps"] > 0 and rows[0]["sim_s"] > 0 and rows[0]["speedup_vs_1_rank"] == 1.0
