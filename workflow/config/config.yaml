@@ -196,7 +196,9 @@ campaigns:
       p25-roll-of-4mm:     {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
       p50-roll-of-4mm:     {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
       # SPH dp 5 mm (~10 particles over the 52.5 mm layer): where the mDBC p25 roll was seen to abort
-      # over one stray particle (issue #13 item 4)
+      # over one stray particle (issue #13 item 4). On CUDA (2026-12-22) both mDBC rolls stopped on the skin
+      # guard (8.35 / 9.67 s), which is repaired since 1950e35; on the CPU in the same rebuild policy the p25 mDBC
+      # roll then stops on its stray budget (9.80 s with the default 0.1 %; 11.28 s with 1 %): docs/results/hard
       p25-roll-sph-5mm-dbc:  {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005}
       p25-roll-sph-5mm-mdbc: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, options: {boundary: mdbc}}
       p50-roll-sph-5mm-dbc:  {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.005}
