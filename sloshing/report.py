@@ -229,9 +229,25 @@ def band_statements(m: pd.DataFrame) -> str:
     return "".join(parts)
 
 
+def openfoam_cost_section(t: pd.DataFrame) -> str:
+    """HTML: interFoam wall time per simulated second against MPI ranks (``benchmarks/openfoam_ranks.py`` files,
+    :func:`sloshing.throughput.load_openfoam_cost`); empty when no such file is committed."""
+    if not len(t):
+        return ""
+    view = t[["source", "machine", "cpu_count", "utc", "dim", "cell_m", "cells", "ranks", "steps", "sim_s",
+              "wall_s_per_sim_s", "speedup_vs_1_rank"]].rename(columns={
+        "cpu_count": "cores", "cell_m": "cell (m)", "sim_s": "simulated (s)",
+        "wall_s_per_sim_s": "wall s per simulated s", "speedup_vs_1_rank": "speed-up vs 1 rank"})
+    return ("<h2>interFoam cost against MPI ranks (benchmark files)</h2>"
+            '<p class="note">Measured by <code>benchmarks/openfoam_ranks.py</code> on the machine named (the runs one '
+            "after the other, nothing else running; a ramped sway from t = 0), not by this campaign's runs: a rank "
+            "that shares its core with other jobs waits at every halo exchange (openfoam_cases/TIMINGS.md).</p>"
+            + _table(view))
+
+
 def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures: list[str], sections: list[str],
           speed_csv: str | None, speed_png: str | None, convergence: list[dict], probe_paths: list[str], out: str | Path,
-          throughput_csv: str | None = None, throughput_png: str | None = None,
+          throughput_csv: str | None = None, throughput_png: str | None = None, openfoam_cost_csv: str | None = None,
           stability_csv: str | None = None, factors: list[dict] | None = None,
           surfaces: dict[str, str] | None = None) -> Path:
     """The campaign's page. ``convergence``: one dict per mesh series, ``name``, ``table`` (per-mesh
@@ -323,6 +339,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                   "<code>benchmarks/results/</code> (the device named in each row; GPU rows come from the lent "
                   "H100/H200 machine, CPU rows from a shared 2-core box), not by this campaign's runs.</p>",
                   _img(throughput_png), _table(pd.read_csv(throughput_csv))]
+    if openfoam_cost_csv:
+        parts += [openfoam_cost_section(pd.read_csv(openfoam_cost_csv))]
 
     with outputs.replacing(out) as tmp:
         tmp.write_text(f"<!doctype html><html><head><meta charset='utf-8'><title>Sloshing validation: {html.escape(campaign_name)}</title>"

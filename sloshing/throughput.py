@@ -59,3 +59,32 @@ def load(paths: list[str | Path]) -> pd.DataFrame:
     table["particles"] = table["particles"].astype(int)
     table = table.sort_values(["device", "dim", "particles", "source"], kind="stable").reset_index(drop=True)
     return table[COLUMNS]
+
+
+OPENFOAM_REQUIRED = ("dim", "cell_m", "cells", "ranks", "steps", "sim_s", "wall_s_per_sim_s")
+OPENFOAM_COLUMNS = ["source", "machine", "cpu_count", "utc", "dim", "cell_m", "cells", "ranks", "steps", "sim_s",
+                    "wall_s_per_sim_s", "speedup_vs_1_rank", "load1_before", "load1_after"]
+
+
+def load_openfoam_cost(paths: list[str | Path]) -> pd.DataFrame:
+    """interFoam wall time per simulated second against MPI ranks, one row per run of the results files that
+    ``benchmarks/openfoam_ranks.py`` writes (an object with the machine and a "runs" list), with the file each came
+    from; ThroughputFileError (one line) for a file that is not one."""
+    rows = []
+    for p in map(Path, paths):
+        try:
+            data = json.loads(p.read_text())
+        except (OSError, json.JSONDecodeError) as e:
+            raise ThroughputFileError(f"{p}: not readable JSON ({e})") from e
+        if not isinstance(data, dict) or not isinstance(data.get("runs"), list):
+            raise ThroughputFileError(f"{p}: expected an object with a 'runs' list (benchmarks/openfoam_ranks.py)")
+        for k, row in enumerate(data["runs"]):
+            missing = [c for c in OPENFOAM_REQUIRED if not isinstance(row, dict) or c not in row]
+            if missing:
+                raise ThroughputFileError(f"{p}: row {k} lacks {', '.join(missing)}")
+            if not float(row["wall_s_per_sim_s"]) > 0 or int(row["ranks"]) < 1:
+                raise ThroughputFileError(f"{p}: row {k} has a non-positive cost or rank count")
+            rows.append({"source": p.name, "machine": data.get("machine"), "cpu_count": data.get("cpu_count"),
+                         "utc": data.get("utc"), **row})
+    table = pd.DataFrame(rows, columns=OPENFOAM_COLUMNS) if rows else pd.DataFrame(columns=OPENFOAM_COLUMNS)
+    return table.reindex(columns=OPENFOAM_COLUMNS)

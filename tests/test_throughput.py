@@ -68,3 +68,29 @@ def test_published_figures_are_marked_and_kept_apart():
     # 4,989,696 particles / 16.596 ms per step (the source's total-average), and / 14.295 ms
     assert abs(p[p["code"] == "DualSPHysics 5.2"]["particle_steps_per_s"].iloc[0] - 4989696 / 0.016596) < 1.0
     assert (t[~t["published"]]["code"] == "this solver (sph-warp)").all()
+
+
+def test_openfoam_cost_files_load_and_reach_the_report():
+    """benchmarks/results/openfoam_ranks_*.json (benchmarks/openfoam_ranks.py) -> one row per run, with its file and
+    machine; the report's section shows the 2-rank speed-up beside the 1-rank row of the same mesh."""
+    from sloshing import report
+
+    files = sorted((ROOT / "benchmarks" / "results").glob("openfoam_ranks_*.json"))
+    assert files, "benchmarks/results/ holds no openfoam_ranks_*.json"
+    t = throughput.load_openfoam_cost(files)
+    assert len(t) >= 2 and set(t["ranks"]) >= {1, 2} and (t["wall_s_per_sim_s"] > 0).all()
+    one = t[t["ranks"] == 1]
+    assert (one["speedup_vs_1_rank"] == 1.0).all()
+    html = report.openfoam_cost_section(t)
+    assert "interFoam cost against MPI ranks" in html and files[0].name in html
+    assert report.openfoam_cost_section(throughput.load_openfoam_cost([])) == ""
+
+
+@pytest.mark.parametrize("data,msg", [
+    ([{"dim": 2}], "an object with a 'runs' list"),
+    ({"runs": [{"dim": 2, "ranks": 1}]}, "lacks cell_m, cells, steps, sim_s, wall_s_per_sim_s"),
+    ({"runs": [dict(dim=2, cell_m=0.004, cells=10, ranks=0, steps=1, sim_s=1.0, wall_s_per_sim_s=1.0)]}, "non-positive"),
+])
+def test_malformed_openfoam_cost_files_are_refused(tmp_path, data, msg):
+    with pytest.raises(throughput.ThroughputFileError, match=msg):
+        throughput.load_openfoam_cost([_write(tmp_path, "openfoam_ranks_bad.json", data)])

@@ -64,6 +64,9 @@ def test_ci_campaign_end_to_end(tmp_path):
     r = _smk("--profile", str(ROOT / "workflow" / "profiles" / "ci"), "-d", str(tmp_path))
     assert r.returncode == 0, (r.stdout + r.stderr)[-4000:]
     assert (tmp_path / "reports" / "ci.html").is_file()
+    # the benchmark files' sections: SPH throughput and interFoam's cost against ranks (benchmarks/openfoam_ranks.py)
+    page = (tmp_path / "reports" / "ci.html").read_text()
+    assert "SPH throughput (benchmark files)" in page and "interFoam cost against MPI ranks" in page
     rest = pd.read_csv(tmp_path / "results" / "ci" / "metrics" / "rest.csv")
     of = rest[(rest.engine == "openfoam") & (rest.hydrostatic_pa > 0)]
     assert len(of) >= 1

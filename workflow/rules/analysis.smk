@@ -97,9 +97,11 @@ rule speed_vs_error:
 rule throughput:
     input:
         results=benchmark_results,
+        openfoam=openfoam_cost_results,
     output:
         table="results/{campaign}/figures/throughput.csv",
         figure="results/{campaign}/figures/throughput.png",
+        openfoam_table="results/{campaign}/figures/openfoam_cost.csv",
     log:
         "results/{campaign}/logs/throughput.log",
     localrule: True

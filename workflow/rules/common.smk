@@ -137,6 +137,7 @@ def report_inputs(wildcards):
         "convergence_png": [mesh_series_files(c, s)["figure"] for s in mesh_series(CAMPAIGNS[c])],
         "throughput": f"results/{c}/figures/throughput.csv",
         "throughput_png": f"results/{c}/figures/throughput.png",
+        "openfoam_cost": f"results/{c}/figures/openfoam_cost.csv",
         "probes": all_probes(wildcards),
         "stability": stability_targets(c)[:1],
         "factors": [f"results/{c}/factors/{n}.csv" for n in factor_comparisons(c)],
@@ -161,3 +162,8 @@ def benchmark_results(wildcards):
     # absolute: source files of the repository, whatever the working directory (-d) is
     return sorted(str(p) for p in (ROOT / "benchmarks" / "results").glob("sph_*.json")) + sorted(
         str(p) for p in (ROOT / "benchmarks" / "published").glob("*.json"))
+
+
+def openfoam_cost_results(wildcards):
+    """interFoam cost files written by benchmarks/openfoam_ranks.py (tracked files): benchmarks/results/openfoam_ranks_*.json."""
+    return sorted(str(p) for p in (ROOT / "benchmarks" / "results").glob("openfoam_ranks_*.json"))

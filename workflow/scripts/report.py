@@ -20,7 +20,7 @@ def main():
     report.build(p.name, p.campaign, list(i.metrics), list(i.figures), list(i.sections),
                  i.speed if "speed" in keys else None, i.speed_png if "speed_png" in keys else None,
                  series, list(i.probes), snakemake.output.html,  # noqa: F821
-                 throughput_csv=i.throughput, throughput_png=i.throughput_png,
+                 throughput_csv=i.throughput, throughput_png=i.throughput_png, openfoam_cost_csv=i.openfoam_cost,
                  stability_csv=stability[0] if stability else None, factors=factors,
                  surfaces=surfaces)
 
