@@ -22,12 +22,15 @@ EVIDENCE: dict[str, str] = {
              "interFoam 3 mm): coefsound 20 against the paper's 60 at 0.34 x the particle-steps: mean peak -3.9 % "
              "against -57.1 % of the reference's, lag 64 against 140 ms, RMSE 127 against 131 Pa. Its cost: the "
              "softer equation of state rings +5.0 % off the linear natural frequency in free decay at dp 4 mm "
-             "(+0.47 ... +0.66 % at 60, tests/test_sph_sway.py), and a larger density variation (Mach 0.07 at 1 m/s)"),
+             "(+0.47 ... +0.66 % at 60, tests/test_sph_sway.py), and a larger density variation (Mach 0.07 at 1 m/s). "
+             "Violent rolls (8.66 deg, dp 5 mm, docs/results/hard): stable 35 s in both; P1 mean peak over 15-35 s "
+             "-3 % of interFoam 4 mm's in the p25 roll (paper: -60 %), but +214 % in the p50 roll"),
     "accurate": ("campaign gap, run sph-a0.01-fourtakas against sph-base (= fast), same work: RMSE 104 against 127 Pa, "
                  "lag-corrected RMSE 87 against 113 Pa, lag 50 against 64 ms, wet fraction 0.60 against 1.00 (the "
-                 "reference 0.46), mean error -36 against +75 Pa; mean peak +8.0 % against -3.9 %. Not measured: its "
-                 "stability in the violent rolls (less artificial viscosity), and either change at the paper's "
-                 "coefsound 60"),
+                 "reference 0.46), mean error -36 against +75 Pa; mean peak +8.0 % against -3.9 %. Violent rolls "
+                 "(8.66 deg, dp 5 mm, docs/results/hard): stable 35 s in both, but P1's mean peak over 15-35 s is "
+                 "+69 % (p25) and +205 % (p50) of interFoam 4 mm's: not for violent impacts. Not measured: either "
+                 "change at the paper's coefsound 60"),
 }
 
 
