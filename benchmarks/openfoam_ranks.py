@@ -69,7 +69,7 @@ def main(argv=None) -> int:
     if a.end_time <= 0 or any(r < 1 for r in a.ranks):
         ap.error("--end-time must be > 0 and every rank count >= 1")
     import sloshing.scene
-    from sloshing.outputs import check_target
+    from sloshing.outputs import check_target, replacing
 
     try:
         check_target(a.out)
@@ -94,9 +94,8 @@ def main(argv=None) -> int:
            "scene": a.scene, "settle_s": 0.0, "ramp_s": 1.0, "cpu_count": os.cpu_count(),
            "machine": platform.processor() or platform.machine(), "utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
            "runs": rows}
-    tmp = a.out + ".part"
-    Path(tmp).write_text(json.dumps(out, indent=1) + "\n")
-    os.replace(tmp, a.out)
+    with replacing(a.out) as tmp:
+        tmp.write_text(json.dumps(out, indent=1) + "\n")
     return 0
 
 

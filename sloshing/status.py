@@ -172,6 +172,18 @@ def where_when(message: str) -> tuple[float | None, int | None]:
     return tv, (int(s.group(1)) if s else None)
 
 
+def sph_guard_counts(attrs) -> dict:
+    """The SPH guard's counts a probe file carries (set-aside particles and the first one, skin overruns), as
+    RunStatus fields; none for a file without them (interFoam, older SPH files)."""
+    out = {}
+    if "set_aside_particles" in attrs:
+        out.update(set_aside_particles=int(attrs["set_aside_particles"]),
+                   set_aside_first=str(attrs.get("set_aside_first", "")))
+    if "skin_overruns" in attrs:
+        out["skin_overruns"] = int(attrs["skin_overruns"])
+    return out
+
+
 class recording:
     """Context manager: write ``running`` on entry, ``complete`` on a normal exit (``failed`` if the
     dataset given to :meth:`from_dataset` is marked ``complete = 0``), ``diverged`` / ``failed`` / ``interrupted`` on
@@ -220,10 +232,7 @@ class recording:
         self.update(n_steps=int(a["n_steps"]), wall_time_s=float(a["wall_time_s"]), device=str(a["device"]),
                     n_elements=int(a["n_elements"]),
                     t_reached_s=float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else None)
-        if "set_aside_particles" in a:
-            self.update(set_aside_particles=int(a["set_aside_particles"]), set_aside_first=str(a.get("set_aside_first", "")))
-        if "skin_overruns" in a:
-            self.update(skin_overruns=int(a["skin_overruns"]))
+        self.update(**sph_guard_counts(a))
         self._complete = bool(int(a.get("complete", 1)))
 
     def __enter__(self) -> "recording":
@@ -279,11 +288,8 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
         st.n_steps, st.wall_time_s, st.device = int(a["n_steps"]), float(a["wall_time_s"]), str(a["device"])
         st.n_elements = int(a["n_elements"])
         st.t_reached_s = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else None
-        if "set_aside_particles" in a:
-            st.set_aside_particles = int(a["set_aside_particles"])
-            st.set_aside_first = str(a.get("set_aside_first", ""))
-        if "skin_overruns" in a:
-            st.skin_overruns = int(a["skin_overruns"])
+        for k, v in sph_guard_counts(a).items():
+            setattr(st, k, v)
     if error is None:
         st.state, st.reached_end = "complete", ds is None or bool(int(ds.attrs.get("complete", 1)))
         if not st.reached_end:

@@ -25,11 +25,15 @@ class ThroughputFileError(ValueError):
     """A benchmark results file that is not a list of throughput rows."""
 
 
-def _rows(path: Path) -> list[dict]:
+def _read_json(path: Path):
     try:
-        data = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except (OSError, json.JSONDecodeError) as e:
         raise ThroughputFileError(f"{path}: not readable JSON ({e})") from e
+
+
+def _rows(path: Path) -> list[dict]:
+    data = _read_json(path)
     rows = data.get("runs") if isinstance(data, dict) else data
     if not isinstance(rows, list):
         raise ThroughputFileError(f"{path}: expected a list of rows or an object with a 'runs' list")
@@ -72,10 +76,7 @@ def load_openfoam_cost(paths: list[str | Path]) -> pd.DataFrame:
     from; ThroughputFileError (one line) for a file that is not one."""
     rows = []
     for p in map(Path, paths):
-        try:
-            data = json.loads(p.read_text())
-        except (OSError, json.JSONDecodeError) as e:
-            raise ThroughputFileError(f"{p}: not readable JSON ({e})") from e
+        data = _read_json(p)
         if not isinstance(data, dict) or not isinstance(data.get("runs"), list):
             raise ThroughputFileError(f"{p}: expected an object with a 'runs' list (benchmarks/openfoam_ranks.py)")
         for k, row in enumerate(data["runs"]):
