@@ -92,7 +92,7 @@ from . import motion as omotion
 
 __all__ = ["CaseError", "CaseBusyError", "CaseSettings", "CasePlan", "settings_with", "plan_case", "block_mesh_dict",
            "control_dict", "fv_schemes", "fv_solution", "decompose_par_dict", "hierarchical_n", "gravity", "h_ref",
-           "transport_properties", "turbulence_properties", "dynamic_mesh_dict", "initial_fields", "case_files",
+           "transport_properties", "turbulence_properties", "fv_options", "dynamic_mesh_dict", "initial_fields", "case_files",
            "write_case", "initial_alpha", "wave_lines", "snapshot_name", "load_meta", "is_ours", "case_lock", "check_case_dir", "META_NAME", "GENERATOR"]
 
 META_NAME = "openfoam_cases.json"
@@ -158,6 +158,9 @@ class CaseSettings:
     # non-orthogonal cells: in a ramped sway P1 peaks at 534-575 Pa against 368-386 Pa for the
     # rows, cgrid and cgrid-fill layouts with the default (TIMINGS.md, Run E). Experiments only.
     sn_grad_rho: str = "default"
+    # a cap on |U| in every cell (m/s), v1912 fvOption ``limitVelocity`` (constant/fvOptions; :func:`fv_options`):
+    # None (default) writes no fvOptions. Experiments on the air jets that collapse deltaT (TIMINGS.md, Run K)
+    velocity_limit_m_s: float | None = None
 
     def validate(self) -> "CaseSettings":
         """Raise :class:`CaseError` (one line) for a value that cannot make a case; return self."""
@@ -170,7 +173,7 @@ class CaseSettings:
         for name in ("max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "motion_dt_s", "p_tolerance",
                      "elevation_dt_s", "length_scale"):
             _positive(name, getattr(self, name))
-        for name in ("end_time_s", "write_interval_s"):
+        for name in ("end_time_s", "write_interval_s", "velocity_limit_m_s"):
             if getattr(self, name) is not None:
                 _positive(name, getattr(self, name))
         for name in ("n_correctors", "n_non_orth_correctors"):
@@ -519,6 +522,15 @@ def turbulence_properties(cp: CasePlan) -> dict:
     return {"simulationType": "laminar"}
 
 
+def fv_options(cp: CasePlan) -> dict:
+    """constant/fvOptions: the ``limitVelocity`` constraint (v1912 ``src/fvOptions/corrections/limitVelocity``:
+    after each momentum solve and pressure correction, ``fvOptions.correct(U)`` scales U down to ``max`` in every
+    selected cell where |U| > max; the face flux phi is not touched). Written only with
+    ``CaseSettings.velocity_limit_m_s``; ``max`` in case length units per second."""
+    return {"velocityCap": {"type": "limitVelocity", "active": True, "selectionMode": "all",
+                            "max": float(cp.settings.velocity_limit_m_s) * cp.L}}
+
+
 def dynamic_mesh_dict(cp: CasePlan) -> dict:
     """constant/dynamicMeshDict: solidBody motion from the tabulated6DoFMotion table about the roll axis."""
     return {
@@ -569,7 +581,8 @@ def case_files(cp: CasePlan) -> dict:
         "constant/transportProperties": ("dictionary", "transportProperties", "constant", transport_properties(cp)),
         "constant/turbulenceProperties": ("dictionary", "turbulenceProperties", "constant", turbulence_properties(cp)),
         "constant/dynamicMeshDict": ("dictionary", "dynamicMeshDict", "constant", dynamic_mesh_dict(cp)),
-    }
+    } | ({"constant/fvOptions": ("dictionary", "fvOptions", "constant", fv_options(cp))}
+         if cp.settings.velocity_limit_m_s is not None else {})
 
 
 def case_meta(cp: CasePlan) -> dict:
