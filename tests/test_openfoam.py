@@ -478,6 +478,37 @@ def test_tank_at_rest_hydrodynamic_pressure_is_zero(tmp_path, name, threads):
             assert np.abs(ds.pressure.sel(probe=g.name).values).max() < 0.05, g.name
 
 
+
+def test_velocity_limit_writes_fv_options_in_case_units_only_when_asked(tmp_path):
+    """CaseSettings.velocity_limit_m_s: no constant/fvOptions by default; with it, one limitVelocity constraint over
+    all cells whose ``max`` is in the case's length unit (mm: x1000); a non-positive cap is a one-line CaseError."""
+    sc = _scene("p25-roll-1.04hz-8.66deg")
+    oc.write_case(sc, tmp_path / "a", cell_m=0.01)
+    assert not (tmp_path / "a" / "constant" / "fvOptions").exists()
+    oc.write_case(sc, tmp_path / "b", cell_m=0.01, velocity_limit_m_s=10.0)
+    cap = FoamFile(tmp_path / "b" / "constant" / "fvOptions")["velocityCap"]
+    assert cap["type"] == "limitVelocity" and cap["selectionMode"] == "all"
+    assert float(cap["max"]) == pytest.approx(1.0e4)
+    with pytest.raises(ocase.CaseError, match="velocity_limit_m_s"):
+        oc.write_case(sc, tmp_path / "c", cell_m=0.01, velocity_limit_m_s=0.0)
+
+
+@needs_of
+def test_velocity_limit_caps_every_cell_in_a_roll(tmp_path):
+    """interFoam applies the cap (fvOptions.correct(U) after the momentum and pressure solves): a 0.3 s roll at 6 mm
+    whose cells move faster than 1 cm/s without the cap ends with max |U| at the cap with it (1e-9 relative: the
+    constraint rescales U to exactly ``max``)."""
+    sc = _scene("p25-roll-1.04hz-8.66deg")
+    sc = sc.with_overrides(settle_s=0.0, motion=dataclasses.replace(sc.motion, ramp_s=0.1))
+    umax = {}
+    for cap in (None, 0.01):
+        c = tmp_path / f"cap{cap}"
+        oc.run(sc, cell_m=0.006, end_time_s=0.3, case_dir=c, progress=False, velocity_limit_m_s=cap)
+        u = np.asarray(FoamFieldFile(c / "0.3" / "U").internal_field, float) / 1000.0
+        umax[cap] = float(np.linalg.norm(u, axis=1).max())
+    assert umax[None] > 0.02                      # the roll moves the water well past the cap
+    assert umax[0.01] == pytest.approx(0.01, rel=1e-9)
+
 @needs_of
 def test_si_units_diverge_mm_units_run(tmp_path):
     """The finding in the package docstring: same case, metres diverge, millimetres run.
