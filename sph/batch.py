@@ -11,12 +11,20 @@ list rebuilds and sorts fall on the same absolute steps as in a run of its own (
 tests/test_sph_batch.py). A run that blows up is reported (where and when) and the others go on.
 Wall time: a run's ``wall_time`` is the batch's elapsed time until it finished (the device was shared),
 and its probe file says how many runs shared it (attribute ``batch_runs``).
+
+A run that blows up in a batch with restart files leaves its record beside its restart file
+(:func:`diverged_record_path`: its probes so far, the error and its fingerprint), so that a later call that
+resumes the others reports it at once instead of running it again from t = 0 (it has no state to resume from);
+a record of another run (its fingerprint differs) is set aside as ``<file>.stale``.
 """
 from __future__ import annotations
 
+import json
+import os
 import sys
 import time as _time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable
 
 import warp as wp
@@ -24,7 +32,7 @@ import warp as wp
 from .config import RunConfig
 from .solver import SimulationError, Solver, WallLimitReached
 
-__all__ = ["BatchJob", "BatchResult", "run_batch"]
+__all__ = ["BatchJob", "BatchResult", "run_batch", "diverged_record_path"]
 
 
 @dataclass
@@ -40,17 +48,50 @@ class BatchJob:
 
 @dataclass
 class BatchResult:
-    """What became of one job: its solver, and either its probe dataset or the blow-up message."""
+    """What became of one job: its solver, and either its probe dataset or the blow-up message with the probes
+    up to the blow-up (``partial``, marked complete = 0)."""
 
     job: BatchJob
     solver: Solver
     dataset: Any = None
     error: str | None = None
     wall_s: float = 0.0
+    partial: Any = None
 
     @property
     def ok(self) -> bool:
         return self.error is None
+
+
+def diverged_record_path(restart_file: str) -> Path:
+    """Where a run that blew up keeps its record: ``restart.npz`` -> ``restart.diverged.nc`` (probe NetCDF)."""
+    p = Path(restart_file)
+    return p.with_name(p.name.removesuffix(".npz") + ".diverged.nc")
+
+
+def _save_diverged(s: Solver, partial, error: str) -> None:
+    import sloshing.probes
+
+    ds = partial.copy()
+    ds.attrs.update(batch_diverged_error=error, batch_fingerprint=json.dumps(s.fingerprint(), sort_keys=True))
+    sloshing.probes.write(ds, diverged_record_path(s.cfg.control.restart_file))
+
+
+def _load_diverged(s: Solver):
+    """(error, partial probes) from this run's record, or None: no record, or one of another run (set aside)."""
+    import sloshing.probes
+
+    path = diverged_record_path(s.cfg.control.restart_file)
+    if not path.exists():
+        return None
+    ds = sloshing.probes.open(path, allow_partial=True)
+    if ds.attrs.get("batch_fingerprint") != json.dumps(s.fingerprint(), sort_keys=True):
+        os.replace(path, str(path) + ".stale")
+        print(f"[sph] {path} is the record of another run: set aside as {path}.stale", file=sys.stderr, flush=True)
+        return None
+    error = str(ds.attrs.pop("batch_diverged_error"))
+    ds.attrs.pop("batch_fingerprint")
+    return f"{error} (recorded by an earlier call in {path}; delete it to run again)", ds
 
 
 def _check_one_device(jobs: list[BatchJob]) -> None:
@@ -94,6 +135,12 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
     wall0 = {i: solvers[i].wall_time for i in active}
     last = {i: -1.0 for i in active}
     t0 = _time.perf_counter()
+    recorded = {}
+    for i, s in enumerate(solvers):
+        if s.cfg.control.restart_file and not s.host_steps:   # not resumed: a run that blew up in an earlier call?
+            rec = _load_diverged(s)
+            if rec is not None:
+                recorded[i] = rec
 
     def finish(i: int, error: str | None):
         s, r = solvers[i], results[i]
@@ -104,7 +151,12 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
             r.dataset = api.to_dataset(s)
             if s.cfg.control.restart_file:
                 s.save_checkpoint(s.cfg.control.restart_file)
+                diverged_record_path(s.cfg.control.restart_file).unlink(missing_ok=True)
         r.error = error
+        if error is not None and r.partial is None:
+            r.partial = api.to_dataset(s, complete=False)
+            if s.cfg.control.restart_file:
+                _save_diverged(s, r.partial, error)
         active.remove(i)
         if progress:
             msg = s.summary() if error is None else f"[sph] {r.job.name}: {error}"
@@ -113,6 +165,9 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
         if on_done is not None:
             on_done(r)
 
+    for i, (error, partial) in recorded.items():
+        results[i].partial = partial
+        finish(i, error)
     while active:
         need = {i: solvers[i].steps_before_check(solvers[i].next_stop(), t_sim[i]) for i in active}
         tw = _time.perf_counter()
@@ -141,10 +196,14 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                 finish(i, None)
             elif s.restart_tick(wall0[i] + _time.perf_counter() - t0):
                 stopped = [k for k in active if k != i]
-                for k in stopped:
+                for k in list(stopped):
                     if solvers[k].cfg.control.restart_file:
-                        solvers[k].save_checkpoint(solvers[k].cfg.control.restart_file,
-                                                   wall_time_s=wall0[k] + _time.perf_counter() - t0)
+                        try:
+                            solvers[k].save_checkpoint(solvers[k].cfg.control.restart_file,
+                                                       wall_time_s=wall0[k] + _time.perf_counter() - t0)
+                        except SimulationError as e:     # blew up since its last poll: recorded, not resumed
+                            finish(k, str(e))
+                            stopped.remove(k)
                 for k in [i, *stopped]:
                     solvers[k].wall_time = wall0[k] + _time.perf_counter() - t0
                 names = ", ".join(f"{results[k].job.name} at t = {solvers[k].time_now():.4f} s" for k in [i, *stopped])

@@ -87,10 +87,11 @@ def load_batch(path: str, device: str | None = None) -> list[tuple[BatchJob, str
 
 
 def execute(pairs: list[tuple[BatchJob, str]], progress: bool = True,
-            on_written=None, stale_restart: str = "refuse") -> list[BatchResult]:
+            on_written=None, stale_restart: str = "refuse", on_failed=None) -> list[BatchResult]:
     """Run the jobs and write each finished run's probe file through sloshing.outputs.replacing (an older file
     is set aside as <out>.previous at the start and removed once the new one is in place; a run that blows up
-    writes nothing and its older file stays as <out>.previous). ``on_written(result, out)`` after each write.
+    writes nothing and its older file stays as <out>.previous). ``on_written(result, out)`` after each write,
+    ``on_failed(result, out)`` as a run blows up (``result.partial``: its probes so far).
     Raises geometry.InputError / ValueError for bad input before any run starts."""
     from sloshing import outputs, probes
 
@@ -121,6 +122,8 @@ def execute(pairs: list[tuple[BatchJob, str]], progress: bool = True,
                 target.__exit__(type(err), err, None)
             if note.getvalue():
                 r.error += f"; the earlier file is kept as {outputs.previous_path(where[r.job.name])}"
+            if on_failed is not None:
+                on_failed(r, where[r.job.name])
 
     tmps = {}
     try:

@@ -3,10 +3,13 @@ resumes it, until the probe file is the one an uninterrupted run writes (CPU: bi
 the same for a batch and for the workflow's stale restart files (Control.restart_file, wall_limit_s)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import warp as wp
 
+import sloshing.probes
 import sloshing.scene
 import sph
 from sph.batch import BatchJob, run_batch
@@ -120,3 +123,41 @@ def test_job_wall_limit_from_the_runtime_resource(minutes, limit):
 
     smk = SimpleNamespace(resources=SimpleNamespace(**({} if minutes is None else {"runtime": minutes})))
     assert job_wall_limit_s(smk) == limit
+
+
+def test_batch_run_that_blew_up_is_reported_from_its_record_not_run_again(tmp_path):
+    """A batch member that blows up while another goes on to its wall limit leaves restart.diverged.nc (its probes
+    so far, the error, its fingerprint); the call that resumes the other reports it at once from that record (no
+    step taken, the same partial probes) instead of running it again from t = 0, which cost a quarter of a GPU in
+    three resumed calls of the paper campaign's gpu-2d-cs batch (2026-12-24). A record of other options is set
+    aside as .stale and the run goes again."""
+    from sph.batch import diverged_record_path
+
+    def jobs(**bad_kw):
+        return [BatchJob("bad", _scene(), _config(dp=0.006, rho_band=1e-5, restart_file=str(tmp_path / "bad.npz"),
+                                                  wall_limit_s=0.05, **bad_kw)),
+                BatchJob("good", _scene(), _config(restart_file=str(tmp_path / "good.npz"), wall_limit_s=0.05))]
+    record = diverged_record_path(str(tmp_path / "bad.npz"))
+    assert record.name == "bad.diverged.nc"
+    with pytest.raises(sph.WallLimitReached) as stop:
+        run_batch(jobs())
+    assert "good at t =" in str(stop.value) and "bad at" not in str(stop.value)
+    assert record.exists() and not (tmp_path / "bad.npz").exists()
+    first = sloshing.probes.open(record, allow_partial=True)
+    assert first.attrs["complete"] == 0 and "blow-up at t =" in first.attrs["batch_diverged_error"]
+    for stops in range(400):
+        try:
+            results = run_batch(jobs())
+            break
+        except sph.WallLimitReached as e:
+            assert "bad at" not in str(e)
+    else:
+        raise AssertionError("batch not finished after 400 resumed calls")
+    bad, good = results
+    assert good.ok and not bad.ok
+    assert "recorded by an earlier call" in bad.error and bad.error.startswith(first.attrs["batch_diverged_error"])
+    assert bad.solver.host_steps == 0
+    np.testing.assert_array_equal(bad.partial["pressure"].values, first["pressure"].values)
+    other = run_batch(jobs(visc_alpha=0.03))[0]        # other options: the record is not this run's
+    assert Path(f"{record}.stale").exists()
+    assert "recorded by an earlier call" not in other.error and other.solver.host_steps > 0

@@ -98,3 +98,34 @@ def test_jobs_stopped_at_their_wall_limit_resume_on_the_next_call(tmp_path):
         np.testing.assert_array_equal(got["pressure"].values, want["pressure"].values)
         assert status.read_status(d / "status.json").state == "complete"
         assert not (d / "restart.npz").exists()
+
+
+def test_a_blow_up_in_a_batch_stays_recorded_across_wall_limit_calls(tmp_path):
+    """A run of a batch that blows up while the other goes on to the job's wall limit keeps its 'diverged' record
+    through that call and the next ones (before, the wall-limit exit recorded it 'interrupted' and the next call ran
+    it again from t = 0: the paper campaign's gpu-2d-cs batch, 2026-12-24); the last call writes its probes so far
+    (complete = 0) and removes every restart file and blow-up record."""
+    from sloshing import probes, status
+
+    cfg = _CAMPAIGN.replace("    comparisons: []\n", "    comparisons: []\n    on_divergence: record\n")
+    cfg = cfg.replace("device: cpu}", "device: cpu, wall_limit_s: 0.4}")
+    cfg = cfg.replace("resolution_m: 0.012, end_time_s: 0.15, settle_s: 0.05, options: {coefsound: 20, device: cpu, ",
+                      "resolution_m: 0.012, end_time_s: 0.15, settle_s: 0.05, options: {coefsound: 20, device: cpu, "
+                      "rho_band: 1.0e-5, ")
+    assert "rho_band" in cfg
+    bad = tmp_path / "results/bt/sph/b"
+    calls = 0
+    while True:
+        r = _smk(tmp_path, cfg + "    sph_batches: {pair: [a, b]}\n", "results/bt/sph/a/probes.nc")
+        calls += 1
+        st = status.read_status(bad / "status.json")
+        assert st.state == "diverged" and "blow-up at t = " in st.error, (calls, st)
+        if r.returncode == 0:
+            break
+        assert "wall limit" in r.stderr, r.stderr[-3000:]
+        assert (bad / "restart.diverged.nc").exists()
+        assert calls < 30, "not finished after 30 calls"
+    assert calls >= 2, "the wall limit never stopped the batch"
+    assert status.read_status(tmp_path / "results/bt/sph/a/status.json").state == "complete"
+    assert not probes.is_complete(probes.open(bad / "probes.nc", allow_partial=True))
+    assert not list((tmp_path / "results/bt/sph").glob("*/restart*"))

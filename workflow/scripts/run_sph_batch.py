@@ -9,8 +9,9 @@ one out of the batch.
 
 Restart files as sph_run's (restart.npz beside each run's probes): at the job's wall limit (its `runtime`
 resource less a margin) every unfinished run writes its own, is recorded as interrupted, and the job fails; the
-next call resumes them all (finished runs come back at once from their end-time files). They are removed once
-every output of the batch is written."""
+next call resumes them all (finished runs come back at once from their end-time files, and a run that blew up
+from its record, restart.diverged.nc: sph/batch.py). A run that blows up is recorded diverged at once. They are
+removed once every output of the batch is written."""
 
 from sloshing.cli import job_wall_limit_s, run_adapter
 
@@ -20,7 +21,7 @@ def main():
     from pathlib import Path
 
     import sph
-    from sph.batch import BatchJob
+    from sph.batch import BatchJob, diverged_record_path
     from sph.batch_cli import execute
     from sloshing import motion, probes, scene, status
 
@@ -41,7 +42,6 @@ def main():
                                                     is_interrupt=lambda e: isinstance(e, sph.WallLimitReached))
         started[name] = rec.__enter__().status.started_utc     # "running" until its outcome below
     log.info("batch %s: %d runs", smk.params.batch, len(pairs))
-    where = {j.name: o for j, o in pairs}
 
     def written(r, o):
         log.info("%s written to %s: %s", r.job.name, o, r.solver.summary())
@@ -49,29 +49,29 @@ def main():
         status.record_outcome(o, run=r.job.name, solver="sph", spec=specs[r.job.name], scene=scenes[r.job.name],
                               ds=r.dataset, started_utc=started[r.job.name])
 
+    def failed(r, o):       # at once, so that a wall-limit exit of the others does not record it as interrupted
+        recs.pop(r.job.name, None)
+        status.record_outcome(o, run=r.job.name, solver="sph", spec=specs[r.job.name], scene=scenes[r.job.name],
+                              ds=r.partial, error=r.error, diverged=True, started_utc=started[r.job.name])
+        if specs[r.job.name].get("on_divergence") == "record":
+            probes.write(r.partial, o)
+            log.info("%s diverged (recorded, probes so far marked complete = 0): %s", r.job.name, r.error)
+
     try:
-        results = execute(pairs, progress=True, on_written=written, stale_restart="set_aside")
+        results = execute(pairs, progress=True, on_written=written, stale_restart="set_aside", on_failed=failed)
     except sph.WallLimitReached as e:
         for rec in recs.values():      # the runs still going: interrupted, resumed by the next call
             rec.__exit__(type(e), e, None)
         raise
     bad = [r for r in results if not r.ok]
-    for r in bad:
-        name = r.job.name
-        recs.pop(name, None)
-        partial = sph.to_dataset(r.solver, complete=False)
-        status.record_outcome(where[name], run=name, solver="sph", spec=specs[name], scene=scenes[name], ds=partial,
-                              error=r.error, diverged=True, started_utc=started[name])
-        if specs[name].get("on_divergence") == "record":
-            probes.write(partial, where[name])
-            log.info("%s diverged (recorded, probes so far marked complete = 0): %s", name, r.error)
     unrecorded = [r for r in bad if specs[r.job.name].get("on_divergence") != "record"]
     if unrecorded:
         ok = ", ".join(r.job.name for r in results if r.ok) or "none"
         raise sph.SimulationError(f"batch {smk.params.batch}: {len(unrecorded)} of {len(results)} run(s) failed "
                                   f"(written: {ok}): " + "; ".join(f"{r.job.name}: {r.error}" for r in unrecorded))
-    for path in restarts:
+    for path in restarts:     # every output is written: the restart files and the blow-up records go
         path.unlink(missing_ok=True)
+        diverged_record_path(path).unlink(missing_ok=True)
 
 
 run_adapter(snakemake, main)  # noqa: F821
