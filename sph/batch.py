@@ -109,8 +109,9 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
 
     Restart files (each run's Control.restart_file): a run resumes from its own (``stale_restart`` as
     Solver.resume's ``stale``), writes it every restart_every_s and at its end; when the first run's wall
-    limit is reached every unfinished run writes its file and WallLimitReached names them (the same call
-    again resumes them all; the finished ones come back at once from their end-time files)."""
+    limit is reached every unfinished run writes its file and WallLimitReached names them (its ``times_s``: each
+    one's simulated time [s]; the same call again resumes them all; the finished ones come back at once from their
+    end-time files)."""
     from . import api
 
     if not jobs:
@@ -207,6 +208,8 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                 for k in [i, *stopped]:
                     solvers[k].wall_time = wall0[k] + _time.perf_counter() - t0
                 names = ", ".join(f"{results[k].job.name} at t = {solvers[k].time_now():.4f} s" for k in [i, *stopped])
-                raise WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
-                                       f"for {names}; run again to resume")
+                stop = WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
+                                        f"for {names}; run again to resume")
+                stop.times_s = {results[k].job.name: solvers[k].time_now() for k in [i, *stopped]}
+                raise stop
     return results

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -87,6 +88,9 @@ def test_jobs_stopped_at_their_wall_limit_resume_on_the_next_call(tmp_path):
             if st_file.exists() and status.read_status(st_file).state == "interrupted":
                 seen.add(run)
                 assert (st_file.parent / "restart.npz").exists()
+                # its own time, the one its restart file holds (before: the first run's, for every run)
+                t_restart = float(np.load(st_file.parent / "restart.npz")["time"][0])
+                assert status.read_status(st_file).t_reached_s == pytest.approx(t_restart, abs=1e-4)
         assert calls < 30, "not finished after 30 calls"
     assert calls >= 2 and seen, "the wall limit never stopped a job"
     r = _smk(tmp_path / "plain", _CAMPAIGN + "    sph_batches: {pair: [a, b]}\n", "sph_all")

@@ -60,8 +60,9 @@ def main():
     try:
         results = execute(pairs, progress=True, on_written=written, stale_restart="set_aside", on_failed=failed)
     except sph.WallLimitReached as e:
-        for rec in recs.values():      # the runs still going: interrupted, resumed by the next call
-            rec.__exit__(type(e), e, None)
+        for name, rec in recs.items():   # the runs still going: interrupted at their own time, resumed next call
+            own = sph.WallLimitReached(f"restart file written at t = {e.times_s[name]:.4f} s; {e}")
+            rec.__exit__(type(own), own, None)
         raise
     bad = [r for r in results if not r.ok]
     unrecorded = [r for r in bad if specs[r.job.name].get("on_divergence") != "record"]
