@@ -8,14 +8,17 @@
 # (and .whl, if any) and runs phase "stage"; call 2, right after
 # (an idle machine goes back after ~30 s), carries .gpu/site.part-01 and runs any phase (it unpacks Warp first).
 # The workflow on the GPU box (phase "workflow": Snakemake and what it needs, Python 3.12 wheels):
-#   bash benchmarks/pack_workflow.sh      # -> .gpu/whl (carry it in call 2 beside .gpu/site.part-01)
+#   bash benchmarks/pack_workflow.sh      # -> .gpu/whl
+# A call carries at most 64 MiB with the working tree (~15 MiB), so .gpu/whl (~12 MiB) and the restart files of
+# an unfinished batch (tar -cJf .gpu/results.tar.xz results/<campaign>/sph: what a fresh machine resumes from)
+# go in a call of their own between the two: phase "carry" installs the wheels and unpacks results/ there.
 set -o pipefail
 export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|verify|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage mini quick profile one compare bar finish paper sweep batch twophase verify workflow)" >&2; exit 2 ;;
+  stage|carry|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|verify|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar finish paper sweep batch twophase verify workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -28,14 +31,23 @@ if [ "$phase" = stage ]; then
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
   exit 0
 fi
+install_wheels() {   # carried workflow wheels (pack_workflow.sh)
+  if ls .gpu/whl/*.whl >/dev/null 2>&1 && [ ! -f /tmp/whl/.done ]; then
+    python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --target /tmp/whl .gpu/whl/*.whl && touch /tmp/whl/.done
+  fi
+}
+if [ "$phase" = carry ]; then
+  install_wheels || exit 3
+  [ ! -f .gpu/results.tar.xz ] || tar -xJf .gpu/results.tar.xz || exit 3   # kept there: results/ is ignored
+  ls results/*/sph 2>/dev/null | head -20
+  exit 0
+fi
 if [ ! -d /tmp/site/warp ]; then
   test -f /tmp/stage/site.part-00 || { echo "fresh machine: repeat the stage call"; exit 3; }
   test -f .gpu/site.part-01 || { echo "carry .gpu/site.part-01"; exit 3; }
   mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
 fi
-if ls .gpu/whl/*.whl >/dev/null 2>&1 && [ ! -f /tmp/whl/.done ]; then   # carried workflow wheels (pack_workflow.sh)
-  python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --target /tmp/whl .gpu/whl/*.whl && touch /tmp/whl/.done
-fi
+install_wheels
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
 # lane_check DIM DP LANES STEPS REPS: time the interaction's lane widths, keep the fastest in /tmp/best_lanes_<DIM>d
 lane_check() {
@@ -188,7 +200,7 @@ verify)    # this tree's CUDA answers: the gpu-marked tests that need no CPU ker
   for m in riemann mokos; do timeout 60 python3 benchmarks/device_compare.py run cuda:0 $OUT/dev_tp_$m.npz 4 100 $m 2>&1 | f | tail -2; done
   ;;
 workflow)  # Snakemake on the GPU box: SMK_TARGET (default: the paper campaign's coarse 2D batch) with the project's own
-           # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar (untar it in the CPU box's checkout).
+           # rules; results/<campaign>/sph/ comes back as $OUT/sph_results.tar.xz (untar it in the CPU box's checkout).
            # SMK_RUNTIME_MIN: the SPH jobs' runtime (minutes), so that they stop inside the call with restart files
            # (sloshing.cli.job_wall_limit_s) which the next call on a warm machine resumes (results/ stays there;
            # on a fresh one, carry results/ back)
@@ -201,7 +213,8 @@ print(' '.join('sph_batch_' + b for b in c.get('sph_batches') or {}))"); do res=
   fi
   timeout ${SMK_TIMEOUT:-560} python3 -m snakemake ${SMK_TARGET:-sph_batch_gpu-2d-coarse} --config campaign=$c -c1 \
       --scheduler greedy --resources gpu=1 --rerun-incomplete $res 2>&1 | grep -v "^\s*$" | tail -40
-  tar -cf $OUT/sph_results.tar results/$c/sph results/$c/logs/sph 2>/dev/null; ls -la $OUT
+  # packed: what comes back from $OUT is size-limited (a 19 MB tar of six dp 5 mm runs was left out, 2026-12-24)
+  tar -cf - results/$c/sph results/$c/logs/sph 2>/dev/null | xz -4 -T0 > $OUT/sph_results.tar.xz; ls -la $OUT
   ;;
 esac
 echo "kernel cache: $(ls /tmp/kcache | wc -l) module variants ($(ls .gpu/kcache 2>/dev/null | wc -l) carried)"

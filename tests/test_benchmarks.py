@@ -67,6 +67,23 @@ def test_gpu_session_driver_parses_and_refuses_an_unknown_phase(tmp_path):
     assert r.returncode == 2 and "unknown phase" in r.stderr
 
 
+
+def test_gpu_session_carry_phase_unpacks_the_carried_results(tmp_path):
+    """Phase carry (the call between the two halves of Warp): .gpu/results.tar.xz, an unfinished batch's restart
+    files, unpacked into results/ where the workflow phase resumes them; no wheels carried is not an error."""
+    import tarfile
+
+    src = tmp_path / "src" / "results/paper/sph/r1"
+    src.mkdir(parents=True)
+    (src / "restart.npz").write_bytes(b"state")
+    (tmp_path / ".gpu").mkdir()
+    with tarfile.open(tmp_path / ".gpu/results.tar.xz", "w:xz") as t:
+        t.add(tmp_path / "src/results", arcname="results")
+    r = subprocess.run(["bash", str(ROOT / "benchmarks/gpu_session.sh"), "carry"], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "results/paper/sph/r1/restart.npz").read_bytes() == b"state"
+
 @pytest.mark.parametrize("args, says", [(["--grid", "4:0.004"], "dim must be 2 or 3"),
                                         (["--grid", "2-0.004"], "DIM:CELL_M"),
                                         (["--grid", "2:0.004", "--end-time", "0"], "--end-time must be > 0")])
