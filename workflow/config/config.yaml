@@ -133,8 +133,11 @@ campaigns:
                       p25-sway-sph2d-1.6mm-air]
       # p25-sway-sph2d-0.8mm runs alone (rule sph_run: 440 s on an H100, one call), the finest point of p25-sway-dp
       # Fig. 6's coefsound set: dt scales as 1/coefsound, so cs20..80 cost 1/3..4/3 of one 0.8 mm run (~440 s on
-      # an H100): about two 10-min GPU calls side by side, a batch of its own so that it fits a lent machine's session
-      gpu-2d-cs: [p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]
+      # an H100): about two 10-min GPU calls side by side, a batch of its own so that it fits a lent machine's session.
+      # cs20 runs alone (rule sph_run): on an H200 (2026-12-24) it blew up at 16.51 s on its stray budget, and in a
+      # batch a run that fails fails the whole job (this campaign has no on_divergence: record), so it would keep
+      # the other three from landing (docs/results/cs)
+      gpu-2d-cs: [p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]
       gpu-2d-fine:
         [p25-sway-sph2d-0.8mm-mdbc, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm,
          p25-sway-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-air]
