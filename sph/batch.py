@@ -158,6 +158,7 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
             r.partial = api.to_dataset(s, complete=False)
             if s.cfg.control.restart_file:
                 _save_diverged(s, r.partial, error)
+                Path(s.cfg.control.restart_file).unlink(missing_ok=True)   # resuming it would repeat the blow-up
         active.remove(i)
         if progress:
             msg = s.summary() if error is None else f"[sph] {r.job.name}: {error}"
