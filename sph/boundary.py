@@ -37,8 +37,11 @@ fluid particles by boundaries", JSphCpu::ComputeVelrhoBound; v5.4's mDBC2 keeps 
 pushes, never pulls. In the violent rolls at dp 5 mm a thin run-up jet leaves the ghost neighbourhood sparse, the
 fit reads low, and with 'band' a jet particle is squeezed out of its density band against the wall (p25 8.66 deg
 roll: the first stray at 8.365 s); with 'rho0' that roll runs 35 s (docs/results/hard/README.md). At rest (p50,
-dp 5 mm, 5 s) 'rho0' reads P1 within -0.75 ... +0.57 % of rho g d in a slow swing, whose first 2 s change by -1.07
-points against -0.42 for 'band' (tests/test_sph_hydrostatic.py's drift bound is 1 point): not the default yet.
+dp 5 mm, 5 s; docs/results/hard/floor/rest-p50-mdbc-*.txt) 'rho0' reads P1 within -0.75 ... +0.57 % of rho g d in
+a slow swing (first to last 0.2 s window -1.27 points; its first 2 s -1.07) against -0.07 ... +0.72 % (+0.26) for
+'band'; tests/test_sph_hydrostatic.py's drift bound is 1 point. So 'band' stays the default (it keeps a tank at rest
+still) and a violent case names 'rho0' (the hard campaign runs both: mDBC with 'band' stops at 9.8 / 10.4 s, with
+'rho0' it runs 35 s, on CUDA as on the CPU).
 
 In 2D (x-z plane, y = 0) the y row and column of A are replaced by identity, so the same 4 x 4
 solve gives the 3 x 3 result.

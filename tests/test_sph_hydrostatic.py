@@ -63,5 +63,6 @@ if __name__ == "__main__":
     a = ap.parse_args()
     kw = dict(boundary=a.boundary, mdbc_density_floor=a.mdbc_density_floor)
     rel, p_hs, summary = rest_run(a.device, a.dp, a.coefsound, settle=a.settle, window=a.window, **kw)
+    pct = np.array2string(np.round(100 * rel, 2), max_line_width=10**6)     # one line: results files keep it whole
     print(f"p50-rest dp={a.dp} coefsound={a.coefsound} {kw}: P1 hydrodynamic/(rho g d) per 0.2 s window [%]: "
-          f"{np.round(100 * rel, 2)}; max |.| {100 * np.abs(rel).max():.2f} %, drift {100 * (rel[-1] - rel[0]):+.2f} %; {summary}")
+          f"{pct}; max |.| {100 * np.abs(rel).max():.2f} %, drift {100 * (rel[-1] - rel[0]):+.2f} %; {summary}")
