@@ -35,7 +35,8 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--length-scale", type=float, default=None, help="case length unit per metre (default 1000 = mm)")
         p.add_argument("--mesh-layout", default=None, choices=("rows", "cgrid", "cgrid-fill", "hybrid"), help="mesh layout (default: CaseSettings.mesh_layout)")
         p.add_argument("--velocity-limit", type=float, default=None,
-                       help="cap |U| at this speed (m/s) with fvOption limitVelocity (default: none)")
+                       help="cap |U| at this speed (m/s), fvOption limitVelocity; 0: no cap (default: "
+                            "CaseSettings.velocity_limit_m_s, 10)")
         p.add_argument("--settle-s", type=float, default=None, help="override the scene's settle time (s) before the motion")
         p.add_argument("--ramp-s", type=float, default=None, help="override the scene's amplitude ramp (s)")
         p.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -65,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.mesh_layout is not None:
         extra["mesh_layout"] = args.mesh_layout
     if args.velocity_limit is not None:
-        extra["velocity_limit_m_s"] = args.velocity_limit
+        extra["velocity_limit_m_s"] = None if args.velocity_limit == 0 else args.velocity_limit
     try:
         out = outputs.check_target(args.out) if args.cmd == "run" else None  # before any work
         if args.cmd == "case" and not args.case_dir:

@@ -479,18 +479,23 @@ def test_tank_at_rest_hydrodynamic_pressure_is_zero(tmp_path, name, threads):
 
 
 
-def test_velocity_limit_writes_fv_options_in_case_units_only_when_asked(tmp_path):
-    """CaseSettings.velocity_limit_m_s: no constant/fvOptions by default; with it, one limitVelocity constraint over
-    all cells whose ``max`` is in the case's length unit (mm: x1000); a non-positive cap is a one-line CaseError."""
+def test_velocity_limit_writes_fv_options_in_case_units_unless_off(tmp_path):
+    """CaseSettings.velocity_limit_m_s: by default one limitVelocity constraint over all cells at 10 m/s, ``max`` in
+    the case's length unit (mm: x1000); None writes no constant/fvOptions; a non-positive cap is a one-line
+    CaseError."""
     sc = _scene("p25-roll-1.04hz-8.66deg")
-    oc.write_case(sc, tmp_path / "a", cell_m=0.01)
+    oc.write_case(sc, tmp_path / "a", cell_m=0.01, velocity_limit_m_s=None)
     assert not (tmp_path / "a" / "constant" / "fvOptions").exists()
-    oc.write_case(sc, tmp_path / "b", cell_m=0.01, velocity_limit_m_s=10.0)
+    oc.write_case(sc, tmp_path / "b", cell_m=0.01)
     cap = FoamFile(tmp_path / "b" / "constant" / "fvOptions")["velocityCap"]
     assert cap["type"] == "limitVelocity" and cap["selectionMode"] == "all"
     assert float(cap["max"]) == pytest.approx(1.0e4)
     with pytest.raises(ocase.CaseError, match="velocity_limit_m_s"):
         oc.write_case(sc, tmp_path / "c", cell_m=0.01, velocity_limit_m_s=0.0)
+    r = _cli("case", "p25-roll-1.04hz-8.66deg", "--cell-m", "0.01", "--velocity-limit", "0", "--case-dir",
+             str(tmp_path / "d"))                        # the CLI's 0: no cap
+    assert r.returncode == 0, r.stderr
+    assert not (tmp_path / "d" / "constant" / "fvOptions").exists()
 
 
 @needs_of
