@@ -35,8 +35,8 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--length-scale", type=float, default=None, help="case length unit per metre (default 1000 = mm)")
         p.add_argument("--mesh-layout", default=None, choices=("rows", "cgrid", "cgrid-fill", "hybrid"), help="mesh layout (default: CaseSettings.mesh_layout)")
         p.add_argument("--velocity-limit", type=float, default=None,
-                       help="cap |U| at this speed (m/s), fvOption limitVelocity; 0: no cap (default: "
-                            "CaseSettings.velocity_limit_m_s, 10)")
+                       help="cap |U| at this speed (m/s), fvOption limitVelocity; 0: no cap (the default: "
+                            "a cap also hides a real divergence, TIMINGS.md Run K)")
         p.add_argument("--settle-s", type=float, default=None, help="override the scene's settle time (s) before the motion")
         p.add_argument("--ramp-s", type=float, default=None, help="override the scene's amplitude ramp (s)")
         p.add_argument("--quiet", action="store_true", help="no progress on stderr")

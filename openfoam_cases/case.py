@@ -159,10 +159,12 @@ class CaseSettings:
     # rows, cgrid and cgrid-fill layouts with the default (TIMINGS.md, Run E). Experiments only.
     sn_grad_rho: str = "default"
     # a cap on |U| in every cell (m/s), v1912 fvOption ``limitVelocity`` (constant/fvOptions; :func:`fv_options`)
-    # against the 100-400 m/s air jets that collapse deltaT in the finer violent runs: 10 m/s is 4x the fastest
-    # water; the 3 mm p25 roll then runs 35 s (uncapped: stopped at 15.6 s), and a run without jets is bit for bit
-    # the uncapped one (4 mm p25 roll: for 32 s; TIMINGS.md, Run K). None: no cap, no fvOptions file
-    velocity_limit_m_s: float | None = 10.0
+    # against the 100-400 m/s air jets that collapse deltaT in the finer violent runs: at 10 m/s (4x the fastest
+    # water) the 3 mm p25 roll runs 35 s (uncapped: stopped at 15.6 s), and a run without jets is bit for bit the
+    # uncapped one (4 mm p25 roll: for 32 s; TIMINGS.md, Run K). Not the default (None: no cap, no fvOptions file):
+    # it also hides a real divergence from the watchdog, e.g. the SI case at rest then "completes" reading tens of
+    # kPa at P1 (tests/test_openfoam.py::test_velocity_limit_hides_a_divergence)
+    velocity_limit_m_s: float | None = None
 
     def validate(self) -> "CaseSettings":
         """Raise :class:`CaseError` (one line) for a value that cannot make a case; return self."""

@@ -479,14 +479,14 @@ def test_tank_at_rest_hydrodynamic_pressure_is_zero(tmp_path, name, threads):
 
 
 
-def test_velocity_limit_writes_fv_options_in_case_units_unless_off(tmp_path):
-    """CaseSettings.velocity_limit_m_s: by default one limitVelocity constraint over all cells at 10 m/s, ``max`` in
-    the case's length unit (mm: x1000); None writes no constant/fvOptions; a non-positive cap is a one-line
-    CaseError."""
+def test_velocity_limit_writes_fv_options_in_case_units_only_when_asked(tmp_path):
+    """CaseSettings.velocity_limit_m_s: no constant/fvOptions by default; with it, one limitVelocity constraint over
+    all cells whose ``max`` is in the case's length unit (mm: x1000); a non-positive cap is a one-line CaseError,
+    and the CLI's 0 is no cap."""
     sc = _scene("p25-roll-1.04hz-8.66deg")
-    oc.write_case(sc, tmp_path / "a", cell_m=0.01, velocity_limit_m_s=None)
+    oc.write_case(sc, tmp_path / "a", cell_m=0.01)
     assert not (tmp_path / "a" / "constant" / "fvOptions").exists()
-    oc.write_case(sc, tmp_path / "b", cell_m=0.01)
+    oc.write_case(sc, tmp_path / "b", cell_m=0.01, velocity_limit_m_s=10.0)
     cap = FoamFile(tmp_path / "b" / "constant" / "fvOptions")["velocityCap"]
     assert cap["type"] == "limitVelocity" and cap["selectionMode"] == "all"
     assert float(cap["max"]) == pytest.approx(1.0e4)
@@ -513,6 +513,17 @@ def test_velocity_limit_caps_every_cell_in_a_roll(tmp_path):
         umax[cap] = float(np.linalg.norm(u, axis=1).max())
     assert umax[None] > 0.02                      # the roll moves the water well past the cap
     assert umax[0.01] == pytest.approx(0.01, rel=1e-9)
+
+
+@needs_of
+def test_velocity_limit_hides_a_divergence(tmp_path):
+    """Why the cap is not the default: the SI case that diverges at rest within ~12 steps (the watchdog test
+    below) runs its 0.2 s to the end under a 10 m/s cap, exit 0, and P1 reads tens of kPa in a tank at rest (the
+    hydrostatic head at P1 is 73 Pa), a wrong number the watchdog no longer sees."""
+    ds = oc.run(_scene("p25-rest"), cell_m=0.004, end_time_s=0.2, case_dir=tmp_path / "c", length_scale=1.0,
+                mesh_layout="rows", progress=False, velocity_limit_m_s=10.0)
+    assert float(ds["time"].values[-1]) == pytest.approx(0.2, abs=1e-6)
+    assert float(np.abs(ds["pressure"].sel(probe="P1").values).max()) > 1e4  # vs 73 Pa of head: garbage, not a run
 
 @needs_of
 def test_si_units_diverge_mm_units_run(tmp_path):
