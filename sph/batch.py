@@ -74,7 +74,12 @@ def _save_diverged(s: Solver, partial, error: str) -> None:
 
     ds = partial.copy()
     ds.attrs.update(batch_diverged_error=error, batch_fingerprint=json.dumps(s.fingerprint(), sort_keys=True))
-    sloshing.probes.write(ds, diverged_record_path(s.cfg.control.restart_file))
+    path = diverged_record_path(s.cfg.control.restart_file)
+    try:
+        sloshing.probes.write(ds, path)
+    except (sloshing.probes.ProbeContractError, OSError) as e:   # the blow-up is still reported; only its record is lost
+        print(f"[sph] could not keep the blow-up record {path} ({e}); a later call runs it again", file=sys.stderr,
+              flush=True)
 
 
 def _load_diverged(s: Solver):
