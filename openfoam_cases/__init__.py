@@ -126,7 +126,8 @@ is NOT yet:
    (``mesh.write_poly_mesh``) and ``run.prepare`` skips blockMesh for it. 6. On that mesh the finer runs stop
    on air jets instead (the 3 mm p25 roll at 15.6 s, the 2 mm p25 sway at 31.8 s: deltaT down to microseconds
    for 100-400 m/s in a few air cells). ``CaseSettings.velocity_limit_m_s`` caps |U| with v1912's
-   ``limitVelocity`` fvOption: at 10 m/s (4x the fastest water) the 3 mm p25 roll runs 35 s, and at 4 mm the
+   ``limitVelocity`` fvOption: at 10 m/s (4x the fastest water) the 3 mm p25 roll runs 35 s (the 2 mm sway still
+   crawls: the cap leaves the face flux, which sets the Courant number), and at 4 mm the
    cap is bit-for-bit inert until the first jet (32 s) and then changes P1 by what the motion table's sampling
    alone changes (TIMINGS.md, Run K). It is opt-in: it also keeps a real divergence from blowing up, so the
    watchdog no longer sees it (the SI case at rest then ends with P1 in the tens of kPa).
