@@ -117,6 +117,10 @@ def test_a_blow_up_in_a_batch_stays_recorded_across_wall_limit_calls(tmp_path):
                       "resolution_m: 0.012, end_time_s: 0.15, settle_s: 0.05, options: {coefsound: 20, device: cpu, "
                       "rho_band: 1.0e-5, ")
     assert "rho_band" in cfg
+    # a long enough to outlast its 0.4 s wall limit on a quiet machine too (0.2 s of simulated time did not)
+    a_line = "      a: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.01, end_time_s: 0.2,"
+    assert a_line in cfg
+    cfg = cfg.replace(a_line, a_line.replace("end_time_s: 0.2,", "end_time_s: 1.5,"))
     bad = tmp_path / "results/bt/sph/b"
     calls = 0
     while True:
@@ -128,7 +132,7 @@ def test_a_blow_up_in_a_batch_stays_recorded_across_wall_limit_calls(tmp_path):
             break
         assert "wall limit" in r.stderr, r.stderr[-3000:]
         assert (bad / "restart.diverged.nc").exists()
-        assert calls < 30, "not finished after 30 calls"
+        assert calls < 60, "not finished after 60 calls"    # 6 calls here (2-core box, one other job)
     assert calls >= 2, "the wall limit never stopped the batch"
     assert status.read_status(tmp_path / "results/bt/sph/a/status.json").state == "complete"
     assert not probes.is_complete(probes.open(bad / "probes.nc", allow_partial=True))
