@@ -73,7 +73,7 @@ def _save_diverged(s: Solver, partial, error: str) -> None:
     import sloshing.probes
 
     ds = partial.copy()
-    ds.attrs.update(batch_diverged_error=error, batch_fingerprint=json.dumps(s.fingerprint(), sort_keys=True))
+    ds.attrs.update(batch_diverged_error=error, batch_fingerprint=json.dumps(s.fingerprint()))
     path = diverged_record_path(s.cfg.control.restart_file)
     try:
         sloshing.probes.write(ds, path)
@@ -90,9 +90,11 @@ def _load_diverged(s: Solver):
     if not path.exists():
         return None
     ds = sloshing.probes.open(path, allow_partial=True)
-    if ds.attrs.get("batch_fingerprint") != json.dumps(s.fingerprint(), sort_keys=True):
+    differs = s.fingerprint_differs(json.loads(ds.attrs.get("batch_fingerprint", "{}")))
+    if differs:      # as Solver.resume(stale="set_aside") does with a restart file of another run
         os.replace(path, str(path) + ".stale")
-        print(f"[sph] {path} is the record of another run: set aside as {path}.stale", file=sys.stderr, flush=True)
+        print(f"[sph] {path} is the record of another run ({differs}): set aside as {path}.stale", file=sys.stderr,
+              flush=True)
         return None
     error = str(ds.attrs.pop("batch_diverged_error"))
     ds.attrs.pop("batch_fingerprint")
@@ -213,9 +215,10 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                             stopped.remove(k)
                 for k in [i, *stopped]:
                     solvers[k].wall_time = wall0[k] + _time.perf_counter() - t0
-                names = ", ".join(f"{results[k].job.name} at t = {solvers[k].time_now():.4f} s" for k in [i, *stopped])
+                times = {results[k].job.name: solvers[k].time_now() for k in [i, *stopped]}
+                names = ", ".join(f"{name} at t = {t:.4f} s" for name, t in times.items())
                 stop = WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
                                         f"for {names}; run again to resume")
-                stop.times_s = {results[k].job.name: solvers[k].time_now() for k in [i, *stopped]}
+                stop.times_s = times
                 raise stop
     return results

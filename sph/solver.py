@@ -929,6 +929,15 @@ class Solver:
             out[f"config.{k}"] = v if isinstance(v, (int, float, str, bool)) or v is None else str(v)
         return out
 
+    def fingerprint_differs(self, theirs: dict) -> str | None:
+        """The first field (sorted by name) in which another run's fingerprint differs from this one's, as
+        "name = theirs there, mine here"; None when they are the same run."""
+        mine = self.fingerprint()
+        for k in sorted(set(mine) | set(theirs)):
+            if mine.get(k) != theirs.get(k):
+                return f"{k} = {theirs.get(k)!r} there, {mine.get(k)!r} here"
+        return None
+
     def save_checkpoint(self, path: str, wall_time_s: float | None = None) -> None:
         """Write the evolving state, the free-surface snapshots taken so far and the run's fingerprint (npz) so
         that a later process can resume the run exactly (load_checkpoint); written atomically (temporary file
@@ -957,11 +966,9 @@ class Solver:
             theirs = json.loads(str(data["fingerprint"]))
         except (OSError, ValueError, KeyError) as e:
             raise InputError(f"checkpoint {path} is not a restart file of this solver version ({e})") from None
-        mine = self.fingerprint()
-        for k in sorted(set(mine) | set(theirs)):
-            if mine.get(k) != theirs.get(k):
-                raise InputError(f"checkpoint {path} is of another run: {k} = {theirs.get(k)!r} there, "
-                                 f"{mine.get(k)!r} here")
+        differs = self.fingerprint_differs(theirs)
+        if differs:
+            raise InputError(f"checkpoint {path} is of another run: {differs}")
         for k in State.CHECKPOINT:
             getattr(self.state, k).assign(data[k])
         host = data["host"]
