@@ -99,6 +99,12 @@ META_NAME = "openfoam_cases.json"
 GENERATOR = "openfoam_cases"  # the marker in META_NAME that says a directory is ours
 SOLVERS = ("interFoam", "interIsoFoam")
 DECOMPOSITIONS = ("scotch", "hierarchical")
+# the longest unbroken hold of the velocity cap (simulated s) before the watch (run.LogWatch) calls the run
+# diverged: half the slowest paper case's sloshing period (1/1.04 Hz = 0.96 s). An impact's air jet is a transient
+# of one wave crest; a hold past half a period is the flow itself running at the cap. Measured with the 10 m/s cap
+# (TIMINGS.md, Run L): runs that agree with their uncapped or finer neighbours hold it for at most ~0.2 s at a
+# time; the SI case at rest holds it from its first steps on
+CAP_HOLD_S = 0.5
 # the pressure-level probes beside pRefPoint, as fractions of the top cell row's width (module doc)
 LEVEL_FRACTIONS = (0.12, 0.32, 0.68, 0.88)
 
@@ -165,6 +171,9 @@ class CaseSettings:
     # it also hides a real divergence from the watchdog, e.g. the SI case at rest then "completes" reading tens of
     # kPa at P1 (tests/test_openfoam.py::test_velocity_limit_hides_a_divergence)
     velocity_limit_m_s: float | None = None
+    # the watch on the cap (run.LogWatch): the run is stopped as diverged when the cap holds without a break for
+    # longer than this (simulated s; :data:`CAP_HOLD_S`)
+    velocity_cap_hold_s: float = CAP_HOLD_S
 
     def validate(self) -> "CaseSettings":
         """Raise :class:`CaseError` (one line) for a value that cannot make a case; return self."""
@@ -175,7 +184,7 @@ class CaseSettings:
         if not (isinstance(self.threads, int) and not isinstance(self.threads, bool) and self.threads >= 1):
             raise CaseError(f"threads must be a positive integer, got {self.threads!r}")
         for name in ("max_co", "max_alpha_co", "max_dt_s", "initial_dt_s", "motion_dt_s", "p_tolerance",
-                     "elevation_dt_s", "length_scale"):
+                     "elevation_dt_s", "length_scale", "velocity_cap_hold_s"):
             _positive(name, getattr(self, name))
         for name in ("end_time_s", "write_interval_s", "velocity_limit_m_s"):
             if getattr(self, name) is not None:
@@ -345,7 +354,18 @@ def _function_objects(cp: CasePlan) -> dict:
     if cp.wave_lines:        # the lines move with the tank (fixedLocations false)
         functions["waveAlpha"] = _cell_probes(L, [pt for w in cp.wave_lines.values() for pt in w["points"]],
                                               ["alpha.water"], cp.settings.elevation_dt_s)
+    if cp.settings.velocity_limit_m_s is not None:
+        functions["velocityCapWatch"] = velocity_cap_watch(cp)
     return functions | _snapshot_objects(cp)
+
+
+def velocity_cap_watch(cp: CasePlan) -> dict:
+    """The watch on the velocity cap (``CaseSettings.velocity_limit_m_s``): v1912 ``fieldMinMax`` of |U| after
+    every time step, logged (``max(mag(U)) = ...`` in the solver log, which ``run.LogWatch`` follows) and written
+    (``postProcessing/velocityCapWatch``). interFoam applies the cap after the pressure correction (``pEqn.H``:
+    ``fvOptions.correct(U)``), so the step's max |U| equals the cap exactly when the cap acted on some cell."""
+    return {"type": "fieldMinMax", "libs": ['"libfieldFunctionObjects.so"'], "fields": ["U"], "mode": "magnitude",
+            "location": False, "log": True, "writeControl": "timeStep", "writeInterval": 1}
 
 
 def snapshot_name(k: int) -> str:

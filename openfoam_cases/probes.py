@@ -33,6 +33,10 @@ Wave probes (``case.wave_lines``): ``postProcessing/waveAlpha/<t>/alpha.water``,
 tank); the elevation is ``sloshing.probes.surface_z_m`` (highest alpha = 0.5 crossing, linear
 between the samples' heights) minus the fill depth, NaN where the line is dry or full.
 
+Velocity cap (``CaseSettings.velocity_limit_m_s``): ``postProcessing/velocityCapWatch/<t>/fieldMinMax.dat``
+(``case.velocity_cap_watch``), ``time min|U| max|U|`` after every step, in case units; a step whose max is
+the cap is one the cap acted in (:func:`velocity_cap_counts`).
+
 Snapshots (probe contract 4; ``case`` module docstring, "Snapshots"): ``<t>/alpha.water`` written by the
 case's ``writeObjects`` at each instant of ``meta["snapshots_s"]`` (``0/alpha.water`` for t = 0), and the
 cell centres ``0/C`` (``postProcess -func writeCellCentres -time 0``, made by ``run``). The mesh moves as
@@ -55,7 +59,7 @@ from sloshing.probes import Snapshot, surface_z_m
 
 __all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes", "field_times", "match_snapshot_times",
            "snapshot_lag_s", "read_snapshots", "level_offset_pa", "case_level_offset_pa", "on_times",
-           "LEVEL_DRY_ALPHA"]
+           "LEVEL_DRY_ALPHA", "at_cap", "velocity_cap_counts", "read_velocity_cap"]
 
 # pRefPoint's cell counts as air below this water fraction (VOF droplets smear to alpha ~ 1e-3; an interface
 # cell is 0.5): above it the pressure level comes from the driest other roof probe (case module doc)
@@ -135,6 +139,50 @@ def read_probe_dir(case_dir: str | Path, name: str, field: str, n_expected: int 
     keep_last = np.append(np.diff(t_sorted) > 0, True)
     idx = order[keep_last]
     return a[idx, 0], a[idx, 1:]
+
+
+def at_cap(umax, cap: float):
+    """Whether a step's max |U| is at the velocity cap (``limitVelocity`` rescales to exactly ``max``: 1e-6
+    relative slack for the printed digits); nan counts as at the cap. Same units for both."""
+    return ~(np.asarray(umax, dtype=float) < cap * (1.0 - 1e-6))
+
+
+def velocity_cap_counts(t_s: np.ndarray, umax: np.ndarray, cap: float) -> dict:
+    """What the cap did over a run, from each step's end time ``t_s`` (s) and max |U| ``umax`` (units of
+    ``cap``), as probe-file attributes: steps at the cap and their share, the simulated time they span
+    (their time steps summed), and the longest unbroken hold (s) with its start time (-1 without one)."""
+    t = np.asarray(t_s, dtype=float)
+    dt = np.diff(t, prepend=0.0)  # the first step starts at 0 (a restart's first hold is counted from 0 too)
+    hit = at_cap(umax, cap)
+    longest, start, i = 0.0, -1.0, 0
+    while i < len(t):
+        if hit[i]:
+            j = i
+            while j + 1 < len(t) and hit[j + 1]:
+                j += 1
+            held = t[j] - (t[i] - dt[i])
+            if held > longest:
+                longest, start = float(held), float(t[i] - dt[i])
+            i = j + 1
+        else:
+            i += 1
+    n = int(len(t))
+    return {"velocity_cap_steps": int(hit.sum()), "velocity_cap_watched_steps": n,
+            "velocity_cap_step_share": float(hit.sum() / n) if n else 0.0,
+            "velocity_cap_time_s": float(dt[hit].sum()), "velocity_cap_longest_hold_s": longest,
+            "velocity_cap_longest_hold_start_s": start}
+
+
+def read_velocity_cap(case_dir: str | Path, meta: dict) -> dict:
+    """:func:`velocity_cap_counts` of a capped case's watch file, with the cap itself (m/s) and the watch's
+    hold limit as attributes; {} for a case without a cap."""
+    s = meta["settings"]
+    if s.get("velocity_limit_m_s") is None:
+        return {}
+    t, v = read_probe_dir(case_dir, "velocityCapWatch", "fieldMinMax.dat", n_expected=2)
+    out = velocity_cap_counts(t, v[:, 1], float(s["velocity_limit_m_s"]) * float(s["length_scale"]))
+    return {"velocity_limit_m_s": float(s["velocity_limit_m_s"]),
+            "velocity_cap_hold_s": float(s.get("velocity_cap_hold_s", 0.5))} | out
 
 
 def on_times(t: np.ndarray, t_samples: np.ndarray, v: np.ndarray) -> np.ndarray:

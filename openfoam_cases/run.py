@@ -41,6 +41,14 @@ constant t and dies of SIGFPE (paper run p25-sway 4 mm, t = 22.03 s). The error 
 what (deltaT collapse / Courant blow-up / stall), the simulated time and step, the estimated
 max velocity Co * cell / deltaT, and when deltaT began to fall (the last step at which it was
 still >= half its median over the previous ~500 steps).
+
+Velocity-cap watch (``CaseSettings.velocity_limit_m_s``): the case logs max |U| after every step
+(``case.velocity_cap_watch``); a step whose max equals the cap is one the cap acted in. The watch counts
+them (share of steps, simulated time under the cap, the longest unbroken hold and where it began) and
+stops the run as diverged when the cap holds without a break for longer than ``cap_hold_s`` (default
+:data:`case.CAP_HOLD_S`, ``CaseSettings.velocity_cap_hold_s``): a divergence the cap would
+otherwise hide (the SI case at rest is held at the cap from its first steps: 2,210 of 2,212 steps in
+0.23 s). The counts go into the probe file's attributes (``probes.read_velocity_cap``).
 """
 
 from __future__ import annotations
@@ -97,7 +105,8 @@ class OpenFOAMInterruptedError(OpenFOAMRunError):
 
 
 _STEP_RE = re.compile(
-    r"^Courant Number mean: \S+ max: (?P<co>\S+)\s*$|^deltaT = (?P<dt>\S+)\s*$|^Time = (?P<t>\S+)\s*$")
+    r"^Courant Number mean: \S+ max: (?P<co>\S+)\s*$|^deltaT = (?P<dt>\S+)\s*$|^Time = (?P<t>\S+)\s*$"
+    r"|^\s*min/max\(mag\(U\)\) = \S+ (?P<umax>\S+)\s*$")
 
 
 def _num(x: str) -> float:
@@ -111,11 +120,14 @@ class LogWatch:
     """Follows a solver log incrementally and says when the run is diverging (module docstring).
 
     ``feed(text)`` takes the next chunk of the log (any split) and returns ``None`` or a
-    one-line reason. ``cell_m`` (metres) turns a Courant number into a velocity estimate.
+    one-line reason. ``cell_m`` (metres) turns a Courant number into a velocity estimate. ``cap``: the
+    velocity cap in the case's units (m/s x length_scale; None: no cap, no watch of it), ``cap_hold_s`` the
+    longest unbroken hold allowed (module docstring).
     """
 
     def __init__(self, cell_m: float, min_dt_s: float = 1e-8, max_courant: float = 100.0, stall_steps: int = 200,
-                 rel_dt: float = 1e-3, rel_dt_steps: int = 2000):
+                 rel_dt: float = 1e-3, rel_dt_steps: int = 2000, cap: float | None = None,
+                 cap_hold_s: float = ocase.CAP_HOLD_S):
         self.cell_m = float(cell_m)
         self.min_dt_s = float(min_dt_s)
         self.max_courant = float(max_courant)
@@ -135,6 +147,9 @@ class LogWatch:
         self.t_changed_step = 0
         self.co = None  # last Courant max (before the step's deltaT adjustment)
         self.dts: list[tuple[float, float]] = []  # (t before the step, deltaT), last 1000 steps
+        self.cap = None if cap is None else float(cap)
+        self.cap_hold_s = float(cap_hold_s)
+        self._hold_start = None     # t at the start of the current unbroken hold of the cap
 
     def _onset(self) -> str:
         dts = self.dts
@@ -181,6 +196,10 @@ class LogWatch:
                                          f"{self._median:.3g} s for {self._low_run} steps)")
                 else:
                     self._low_run = 0
+            elif m["umax"] is not None:
+                why = self._cap_step(_num(m["umax"]))
+                if why:
+                    return why
             else:
                 t = _num(m["t"])
                 self.step += 1
@@ -189,6 +208,23 @@ class LogWatch:
                     self.t_changed_step = self.step
                 elif self.step - self.t_changed_step >= self.stall_steps:
                     return self._why(f"simulated time stalled for {self.step - self.t_changed_step} steps")
+        return None
+
+    def _cap_step(self, umax: float) -> str | None:
+        """One step's max |U| (case units, after the step): say when the cap has held too long
+        (the counts of a whole run: ``probes.read_velocity_cap``, from the same values' file)."""
+        if self.cap is None or self.t is None:
+            return None
+        if bool(oprobes.at_cap(umax, self.cap)):
+            if self._hold_start is None:
+                self._hold_start = self.t - (self.dts[-1][1] if self.dts else 0.0)
+            held = self.t - self._hold_start
+            if held > self.cap_hold_s:
+                return self._why(f"velocity cap held for {held:.3g} s without a break since t = "
+                                 f"{self._hold_start:.6g} s (cap_hold_s = {self.cap_hold_s:g}): a divergence the "
+                                 "cap hides")
+        else:
+            self._hold_start = None
         return None
 
 
@@ -312,7 +348,8 @@ def run_case(case_dir: str | Path, threads: int = 1, progress: bool = True, prog
     """Run the solver in a prepared case; returns timing info. Raises on failure.
 
     The watchdog (module docstring) kills a diverging solver and raises
-    :class:`OpenFOAMDivergedError`; ``min_dt_s``/``max_courant``/``stall_steps`` set it.
+    :class:`OpenFOAMDivergedError`; ``min_dt_s``/``max_courant``/``stall_steps`` set it, and the case's
+    ``velocity_cap_hold_s`` the velocity-cap watch.
     """
     case = Path(case_dir)
     meta = ocase.load_meta(case)
@@ -321,7 +358,10 @@ def run_case(case_dir: str | Path, threads: int = 1, progress: bool = True, prog
     env = foam_env()
     cmd = _solver_cmd(solver, threads, env)
     log = case / f"log.{solver}"
-    watch = LogWatch(meta["settings"]["cell_m"], min_dt_s=min_dt_s, max_courant=max_courant, stall_steps=stall_steps)
+    cap = meta["settings"].get("velocity_limit_m_s")
+    watch = LogWatch(meta["settings"]["cell_m"], min_dt_s=min_dt_s, max_courant=max_courant, stall_steps=stall_steps,
+                     cap=None if cap is None else float(cap) * float(meta["settings"]["length_scale"]),
+                     cap_hold_s=float(meta["settings"].get("velocity_cap_hold_s", ocase.CAP_HOLD_S)))
     diverged = None
     t0 = time.perf_counter()
     last_print = t0
@@ -421,6 +461,7 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
         mesh_max_skewness=cm.get("max_skewness") or -1.0,
         decomposition=meta.get("decomposition", "none (serial)"),
     )
+    ds.attrs.update(oprobes.read_velocity_cap(case_dir, meta))
     if "level_offset_pa" in r:
         ds["pressure_level_offset_pa"] = ("time", r["level_offset_pa"], {
             "units": "Pa", "long_name": "added to every gauge: interFoam's pressure level read back from the driest "

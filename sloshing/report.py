@@ -75,7 +75,8 @@ def gci_section(g: pd.DataFrame) -> str:
 
 
 STABILITY_COLUMNS = ["run", "scene", "solver", "dim", "resolution_m", "variant", "reached_end", "end_time_s", "t_reached_s",
-                     "n_steps", "wall_time_s", "device", "set_aside_particles", "set_aside_first", "skin_overruns", "state", "error"]
+                     "n_steps", "wall_time_s", "device", "set_aside_particles", "set_aside_first", "skin_overruns",
+                     "velocity_cap_step_share", "velocity_cap_longest_hold_s", "state", "error"]
 
 
 def stability_section(t: pd.DataFrame) -> str:
@@ -89,6 +90,8 @@ def stability_section(t: pd.DataFrame) -> str:
                                            "end_time_s": "end (s)", "set_aside_particles": "particles set aside",
                                            "set_aside_first": "first set aside",
                                            "skin_overruns": "lists rebuilt early (skin overruns)",
+                                           "velocity_cap_step_share": "steps at the velocity cap (share)",
+                                           "velocity_cap_longest_hold_s": "longest hold of the cap (s)",
                                            "error": "where it stopped and why"})
     head = "".join(f'<th class="l">{html.escape(str(c))}</th>' for c in view.columns)
     body = "".join("<tr>" + "".join(f'<td class="l">{v if c == "reached end" else _fmt(v)}</td>' for c, v in r.items())

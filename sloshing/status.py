@@ -75,6 +75,10 @@ class RunStatus:
     set_aside_particles: int | None = None  # SPH: stray particles set aside (probe attribute), else None
     set_aside_first: str = ""  # SPH: where, when and why the first was set aside (probe attribute)
     skin_overruns: int | None = None  # SPH: neighbour lists rebuilt early after a skin overrun (probe attribute)
+    # interFoam with a velocity cap (openfoam_cases: CaseSettings.velocity_limit_m_s; probe attributes): the share
+    # of time steps the cap acted in, and its longest unbroken hold (simulated s)
+    velocity_cap_step_share: float | None = None
+    velocity_cap_longest_hold_s: float | None = None
     error: str = ""  # one line: why it stopped (with where and when, as the solver said it)
     t_stop_s: float | None = None  # simulated time of the stop named in the error
     step_stop: int | None = None  # step of the stop named in the error
@@ -98,7 +102,8 @@ SCHEMA = {
         "resolution_m": {"type": "number", "exclusiveMinimum": 0}, "end_time_s": {"type": "number", "exclusiveMinimum": 0},
         "variant": {"type": "string"}, "state": {"enum": list(STATES)}, "reached_end": {"type": "boolean"},
         "t_reached_s": _NUM, "n_steps": _INT, "wall_time_s": _NUM, "device": {"type": "string"}, "n_elements": _INT,
-        "set_aside_particles": _INT, "set_aside_first": {"type": "string"}, "skin_overruns": _INT, "error": {"type": "string"}, "t_stop_s": _NUM, "step_stop": _INT,
+        "set_aside_particles": _INT, "set_aside_first": {"type": "string"}, "skin_overruns": _INT,
+        "velocity_cap_step_share": _NUM, "velocity_cap_longest_hold_s": _NUM, "error": {"type": "string"}, "t_stop_s": _NUM, "step_stop": _INT,
         "started_utc": {"type": "string"}, "finished_utc": {"type": "string"}, "extra": {"type": "object"},
     },
 }
@@ -172,10 +177,10 @@ def where_when(message: str) -> tuple[float | None, int | None]:
     return tv, (int(s.group(1)) if s else None)
 
 
-def sph_guard_counts(attrs) -> dict:
-    """The SPH guard's counts a probe file carries (set-aside particles and the first one, skin overruns), as
-    RunStatus fields; none for a file without them (interFoam, older SPH files)."""
-    out = {}
+def guard_counts(attrs) -> dict:
+    """The guards' counts a probe file carries, as RunStatus fields: SPH's set-aside particles (and the first
+    one) and skin overruns, interFoam's velocity-cap share and longest hold; none for a file without them."""
+    out = {k: float(attrs[k]) for k in ("velocity_cap_step_share", "velocity_cap_longest_hold_s") if k in attrs}
     if "set_aside_particles" in attrs:
         out.update(set_aside_particles=int(attrs["set_aside_particles"]),
                    set_aside_first=str(attrs.get("set_aside_first", "")))
@@ -232,7 +237,7 @@ class recording:
         self.update(n_steps=int(a["n_steps"]), wall_time_s=float(a["wall_time_s"]), device=str(a["device"]),
                     n_elements=int(a["n_elements"]),
                     t_reached_s=float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else None)
-        self.update(**sph_guard_counts(a))
+        self.update(**guard_counts(a))
         self._complete = bool(int(a.get("complete", 1)))
 
     def __enter__(self) -> "recording":
@@ -288,7 +293,7 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
         st.n_steps, st.wall_time_s, st.device = int(a["n_steps"]), float(a["wall_time_s"]), str(a["device"])
         st.n_elements = int(a["n_elements"])
         st.t_reached_s = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else None
-        for k, v in sph_guard_counts(a).items():
+        for k, v in guard_counts(a).items():
             setattr(st, k, v)
     if error is None:
         st.state, st.reached_end = "complete", ds is None or bool(int(ds.attrs.get("complete", 1)))
@@ -307,18 +312,21 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
 
 
 COLUMNS = ["run", "scene", "solver", "dim", "resolution_m", "variant", "state", "reached_end", "end_time_s",
-           "t_reached_s", "n_steps", "wall_time_s", "device", "n_elements", "set_aside_particles", "set_aside_first", "skin_overruns", "error"]
+           "t_reached_s", "n_steps", "wall_time_s", "device", "n_elements", "set_aside_particles", "set_aside_first", "skin_overruns",
+           "velocity_cap_step_share", "velocity_cap_longest_hold_s", "error"]
 
 
 def stability_table(records: list[RunStatus]) -> pd.DataFrame:
     """The stability table, one row per run (case x solver x resolution x variant), in the order given.
-    ``set_aside_particles`` / ``set_aside_first`` (and ``skin_overruns``) are kept only when some record has them."""
+    ``set_aside_particles`` / ``set_aside_first``, ``skin_overruns`` and the velocity-cap columns are kept only
+    when some record has them."""
     df = pd.DataFrame([r.as_dict() for r in records], columns=[f.name for f in fields(RunStatus)])
     df = df.reindex(columns=COLUMNS)
     if df["set_aside_particles"].isna().all():
         df = df.drop(columns=["set_aside_particles", "set_aside_first"])
-    if df["skin_overruns"].isna().all():
-        df = df.drop(columns=["skin_overruns"])
+    for c in ("skin_overruns", "velocity_cap_step_share", "velocity_cap_longest_hold_s"):
+        if df[c].isna().all():
+            df = df.drop(columns=[c])
     return df
 
 

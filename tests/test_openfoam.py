@@ -24,6 +24,7 @@ import openfoam_cases as oc
 from openfoam_cases import case as ocase
 from openfoam_cases import mesh as omesh
 from openfoam_cases import motion as omotion
+from openfoam_cases import probes as oprobes
 from sloshing import metrics
 from sloshing import motion as smotion
 from sloshing import probes as sprobes
@@ -305,14 +306,37 @@ def test_gauge_off_the_wall_is_refused(tmp_path, xz):
         oc.write_case(sc, tmp_path / "c", cell_m=0.006)
 
 
-def _fake_log(dts, co=0.5, times=None):
+def _fake_log(dts, co=0.5, times=None, umax=None):
     t, out = 0.0, []
     for i, dt in enumerate(dts):
         out.append(f"Courant Number mean: 0.01 max: {co if not callable(co) else co(i)}\n"
                    f"Interface Courant Number mean: 0 max: 0.1\ndeltaT = {dt:.10g}\n")
         t = t + dt if times is None else times[i]
         out.append(f"Time = {t:.10g}\n\nPIMPLE: iteration 1\nExecutionTime = 1 s  ClockTime = 1 s\n\n")
+        if umax is not None:  # case.velocity_cap_watch's line
+            out.append(f"fieldMinMax velocityCapWatch write:\n    min/max(mag(U)) = 0 {umax(i):.10g}\n\n")
     return "".join(out)
+
+
+def test_cap_watch_allows_impact_holds_and_stops_a_held_cap():
+    """The velocity-cap watch (run module docstring): holds of the cap shorter than cap_hold_s, however many,
+    pass; one unbroken hold longer than it stops the run with where and when; counts from the same values
+    (probes.velocity_cap_counts) give the share, the time under the cap and the longest hold."""
+    cap = 10000.0                                    # 10 m/s in mm/s
+    bursts = lambda i: cap if (i % 1000) < 300 else 5000.0   # 0.3 s at the cap in every 1 s (dt 1 ms)
+    assert orun.LogWatch(0.004, cap=cap, cap_hold_s=0.5).feed(_fake_log([1e-3] * 5000, umax=bursts)) is None
+    held = lambda i: cap if i >= 2000 else 3000.0    # at the cap for good from t = 2 s
+    msg = orun.LogWatch(0.004, cap=cap, cap_hold_s=0.5).feed(_fake_log([1e-3] * 5000, umax=held))
+    assert msg and "velocity cap held for 0.501 s without a break since t = 2 s" in msg and "time step 2501" in msg, msg
+    assert orun.LogWatch(0.004).feed(_fake_log([1e-3] * 3000, umax=held)) is None   # no cap: nothing watched
+    t = np.arange(1, 5001) * 1e-3
+    c = oprobes.velocity_cap_counts(t, [bursts(i) for i in range(5000)], cap)
+    assert c["velocity_cap_steps"] == 1500 and c["velocity_cap_step_share"] == pytest.approx(0.3)
+    assert c["velocity_cap_time_s"] == pytest.approx(1.5) and c["velocity_cap_longest_hold_s"] == pytest.approx(0.3)
+    start = c["velocity_cap_longest_hold_start_s"]  # one of the five equal holds (float sums break the tie)
+    assert start in [pytest.approx(float(k), abs=1e-9) for k in range(5)]
+    assert oprobes.velocity_cap_counts(t, np.full(5000, 9999.0), cap)["velocity_cap_steps"] == 0  # just under
+    assert oprobes.velocity_cap_counts(t[:1], [float("nan")], cap)["velocity_cap_steps"] == 1      # nan: at the cap
 
 
 def test_log_watch_flags_collapse_blowup_and_stall_but_not_a_healthy_log():
@@ -505,25 +529,42 @@ def test_velocity_limit_caps_every_cell_in_a_roll(tmp_path):
     constraint rescales U to exactly ``max``)."""
     sc = _scene("p25-roll-1.04hz-8.66deg")
     sc = sc.with_overrides(settle_s=0.0, motion=dataclasses.replace(sc.motion, ramp_s=0.1))
-    umax = {}
+    umax, attrs = {}, {}
     for cap in (None, 0.01):
         c = tmp_path / f"cap{cap}"
-        oc.run(sc, cell_m=0.006, end_time_s=0.3, case_dir=c, progress=False, velocity_limit_m_s=cap)
+        ds = oc.run(sc, cell_m=0.006, end_time_s=0.3, case_dir=c, progress=False, velocity_limit_m_s=cap)
         u = np.asarray(FoamFieldFile(c / "0.3" / "U").internal_field, float) / 1000.0
         umax[cap] = float(np.linalg.norm(u, axis=1).max())
+        attrs[cap] = dict(ds.attrs)
     assert umax[None] > 0.02                      # the roll moves the water well past the cap
     assert umax[0.01] == pytest.approx(0.01, rel=1e-9)
+    # the watch's counts in the probe file: none without a cap; with it, every step from the first that the
+    # water outruns 1 cm/s is at the cap, one unbroken hold to the end (under the 0.5 s hold limit)
+    assert "velocity_cap_steps" not in attrs[None]
+    a = attrs[0.01]
+    assert a["velocity_limit_m_s"] == 0.01 and a["velocity_cap_watched_steps"] == a["n_steps"]
+    assert a["velocity_cap_step_share"] > 0.5
+    assert a["velocity_cap_longest_hold_s"] + a["velocity_cap_longest_hold_start_s"] == pytest.approx(0.3, abs=1e-6)
 
 
 @needs_of
-def test_velocity_limit_hides_a_divergence(tmp_path):
-    """Why the cap is not the default: the SI case that diverges at rest within ~12 steps (the watchdog test
-    below) runs its 0.2 s to the end under a 10 m/s cap, exit 0, and P1 reads tens of kPa in a tank at rest (the
-    hydrostatic head at P1 is 73 Pa), a wrong number the watchdog no longer sees."""
-    ds = oc.run(_scene("p25-rest"), cell_m=0.004, end_time_s=0.2, case_dir=tmp_path / "c", length_scale=1.0,
-                mesh_layout="rows", progress=False, velocity_limit_m_s=10.0)
-    assert float(ds["time"].values[-1]) == pytest.approx(0.2, abs=1e-6)
+def test_velocity_limit_hides_a_divergence_that_its_watch_finds(tmp_path):
+    """Why the cap needs its watch: the SI case that diverges at rest within ~12 steps (the watchdog test below)
+    runs under a 10 m/s cap with P1 reading tens of kPa in a tank at rest (the hydrostatic head at P1 is 73 Pa),
+    and no Courant or deltaT rule fires. The cap watch stops it as diverged, in one line saying where and when,
+    once the cap has held unbroken for velocity_cap_hold_s (0.05 s here, to keep the test short; the default
+    0.5 s: case.CAP_HOLD_S); the partial probes show the garbage and a cap held on every step."""
+    c = tmp_path / "c"
+    with pytest.raises(oc.OpenFOAMDivergedError) as exc:
+        oc.run(_scene("p25-rest"), cell_m=0.004, end_time_s=0.2, case_dir=c, length_scale=1.0, mesh_layout="rows",
+               progress=False, velocity_limit_m_s=10.0, velocity_cap_hold_s=0.05)
+    msg = str(exc.value)
+    assert "\n" not in msg and "velocity cap held for" in msg and "log.interFoam" in msg, msg
+    m = re.search(r"at t = (\S+) s \(time step (\d+)\)", msg)
+    assert m and 0.05 < float(m.group(1)) < 0.06, msg       # stopped as soon as the hold passed 0.05 s
+    ds = orun.partial_dataset(_scene("p25-rest"), c)
     assert float(np.abs(ds["pressure"].sel(probe="P1").values).max()) > 1e4  # vs 73 Pa of head: garbage, not a run
+    assert ds.attrs["velocity_cap_step_share"] > 0.95
 
 @needs_of
 def test_si_units_diverge_mm_units_run(tmp_path):

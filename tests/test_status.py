@@ -114,6 +114,21 @@ def test_set_aside_column_only_when_a_record_has_it(tmp_path):
     _run(tmp_path, "a", ds=_ds())
     t = status.gather([str(tmp_path / "a" / "probes.nc")], ["a"])
     assert "set_aside_particles" not in t.columns and "set_aside_first" not in t.columns
+    assert "velocity_cap_step_share" not in t.columns and "velocity_cap_longest_hold_s" not in t.columns
+
+
+def test_velocity_cap_counts_reach_the_record_the_table_and_the_report(tmp_path):
+    """An interFoam probe file with the cap watch's attributes (openfoam_cases.probes.read_velocity_cap): its
+    share and longest hold go into status.json and the stability table; a run without them shows blanks."""
+    _run(tmp_path, "of", solver="openfoam", ds=_ds(solver="interFoam", velocity_cap_step_share=0.093,
+                                                   velocity_cap_longest_hold_s=0.211))
+    _run(tmp_path, "sph", ds=_ds())
+    rec = json.loads((tmp_path / "of" / status.STATUS_NAME).read_text())
+    assert rec["velocity_cap_step_share"] == pytest.approx(0.093) and rec["velocity_cap_longest_hold_s"] == 0.211
+    t = status.gather([str(tmp_path / r / "probes.nc") for r in ("of", "sph")], ["of", "sph"])
+    assert t.velocity_cap_step_share.iloc[0] == pytest.approx(0.093) and np.isnan(t.velocity_cap_longest_hold_s.iloc[1])
+    html = report.stability_section(t)
+    assert "steps at the velocity cap (share)" in html and "longest hold of the cap (s)" in html
 
 
 def test_gather_refuses_missing_running_stale_and_foreign_records(tmp_path):
