@@ -64,16 +64,19 @@ campaigns:
       # that bar (inside it or not) where a cluster runs them (~3.4x a 3 mm run per step count and cell count);
       # none has run 35 s on the hybrid mesh yet (on the older rows layout the p25 sway at 2 mm collapsed at 23.6 s)
       <<: *reference_runs
-      p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006}
-      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004}
-      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003}
-      p50-roll-of-6mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.006}
-      p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004}
-      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003}
+      # the 8.66 deg rolls under a 10 m/s velocity cap, every mesh of their series alike (4x the fastest water;
+      # uncapped, the 3 mm rolls stop at 15.6 s on air jets of 100-400 m/s): its watch stops a run whose cap holds
+      # past 0.5 s, and the stability table says how often it acted (openfoam_cases.run, TIMINGS.md Runs K, L)
+      p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006, options: {velocity_limit_m_s: 10.0}}
+      p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0}}
+      p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003, options: {velocity_limit_m_s: 10.0}}
+      p50-roll-of-6mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.006, options: {velocity_limit_m_s: 10.0}}
+      p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0}}
+      p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003, options: {velocity_limit_m_s: 10.0}}
       p25-sway-of-2mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002}
-      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002}
+      p25-roll-of-2mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.002, options: {velocity_limit_m_s: 10.0}}
       p50-sway-of-2mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.002}
-      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002}
+      p50-roll-of-2mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.002, options: {velocity_limit_m_s: 10.0}}
       # 3D interFoam (issue #13 item 2), a cluster job (slurm profile: 16 ranks, 24 h). 3 mm is the finest a 16-rank
       # node runs in <= 12 h by openfoam_cases/TIMINGS.md Run E: 67 wall-s per simulated s at 8 mm on one core, cost
       # ~ cell^-5.4 between 10 and 8 mm, so 3 mm is ~ 67 (8/3)^5.4 x 35 s = 4.9e5 core-s, ~ 12 h at 16 ranks at 70 %
