@@ -153,6 +153,23 @@ def speed_error_figure(metrics_csvs: list[str], out: str, table_out: str | None 
     print(f"wrote {out} and {table_out}")
 
 
+def stability(probe_files: list[str], out: str | None) -> None:
+    """The stability table (sloshing.status.gather) of the runs whose probe files are given, each named by its
+    own status record; to ``out`` (CSV, written whole or not at all) or printed."""
+    from sloshing import outputs, status
+
+    if out:
+        outputs.check_target(out)
+    names = [status.read_status(status.status_path(p)).run for p in probe_files]
+    table = status.gather(probe_files, names)
+    if out:
+        with outputs.replacing(out) as tmp:
+            table.to_csv(tmp, index=False)
+        print(f"wrote {out}: {len(table)} run(s), {int(table['reached_end'].astype(bool).sum())} reached their end")
+    else:
+        print(table.to_string(index=False))
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m sloshing", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -185,6 +202,10 @@ def main(argv: list[str] | None = None) -> int:
     e.add_argument("metrics", nargs="+", help="comparison CSVs (results/<campaign>/metrics/<comparison>.csv)")
     e.add_argument("--out", required=True, help="figure (PNG)")
     e.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+    b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
+                                         "probe files (rule stability's, for a subset of a campaign)")
+    b.add_argument("probes", nargs="+", help="probe files (results/<campaign>/<solver>/<run>/probes.nc)")
+    b.add_argument("--out", default=None, help="table (CSV); default: printed")
     args = p.parse_args(argv)
 
     with one_line_errors():
@@ -203,6 +224,8 @@ def main(argv: list[str] | None = None) -> int:
             motion.series(scene.load(args.scene), dt_s=args.dt).to_csv(args.out)
         elif args.cmd == "plot":
             plot(args.files, args.out, args.names, args.reference, args.window, args.xlim, args.probes)
+        elif args.cmd == "stability":
+            stability(args.probes, args.out)
         elif args.cmd == "speed-error":
             speed_error_figure(args.metrics, args.out, args.table)
         elif args.cmd == "metrics":

@@ -187,3 +187,20 @@ def test_for_run_and_record_outcome_take_the_runs_spec(tmp_path):
         with status.recording.for_run(out, run="a", solver="sph", spec=spec, scene=s,
                                       is_divergence=lambda e: isinstance(e, Blowup)):
             raise Blowup("blow-up at t = 0.5 s, step 7: x")
+
+
+def test_cli_stability_table_of_any_runs(tmp_path, capsys):
+    """`python -m sloshing stability <probes...> --out t.csv`: the table of a subset of runs, each named by its
+    own record; a missing record is a one-line error (exit 2, the CLI's user-error status) and leaves no table."""
+    from sloshing import cli
+
+    paths, names = _campaign_runs(tmp_path)
+    out = tmp_path / "t.csv"
+    assert cli.main(["stability", *paths[1:], "--out", str(out)]) == 0
+    t = pd.read_csv(out)
+    assert list(t.run) == names[1:] and list(t.reached_end) == [True, False]
+    assert "2 run(s), 1 reached their end" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as e:
+        cli.main(["stability", str(tmp_path / "nowhere" / "probes.nc"), "--out", str(tmp_path / "u.csv")])
+    assert e.value.code == 2 and not (tmp_path / "u.csv").exists()
+    assert "no status record" in capsys.readouterr().err
