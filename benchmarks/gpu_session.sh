@@ -17,8 +17,8 @@ export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|carry|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|verify|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar finish paper sweep batch twophase verify workflow)" >&2; exit 2 ;;
+  stage|carry|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|tp3d|verify|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar finish paper sweep batch twophase tp3d verify workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -192,6 +192,16 @@ twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if th
       --out $OUT/two_phase_dt_2d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_cuda.log
   timeout ${TP3D_TIMEOUT:-150} python3 benchmarks/two_phase_dt.py --device cuda --dim 3 --dp 0.0016 --end 0.004 \
       --mokos-end 0.0004 --out $OUT/two_phase_dt_3d_cuda.json 2>&1 | f | tee $OUT/two_phase_dt_3d_cuda.log
+  ;;
+tp3d)      # 3D two-phase stability (issue #12): TP3D_MODEL (riemann) at TP3D_DP (5 mm) through 2 s of the p25 sway at full
+           # amplitude (benchmarks/scenes/p25-sway-short.yaml), stopping at TP3D_WALL_S (420 s) with a restart file that
+           # comes back (carry it as .gpu/tp3d_restart.npz) and that the next call resumes
+  m=${TP3D_MODEL:-riemann}; name=p25-sway-short_3d_${m}_dp${TP3D_DP:-0.005}
+  [ -f /tmp/$name.npz ] || [ ! -f .gpu/tp3d_restart.npz ] || cp .gpu/tp3d_restart.npz /tmp/$name.npz
+  timeout $(( ${TP3D_WALL_S:-420} + 90 )) python3 -m sph run benchmarks/scenes/p25-sway-short.yaml --dim 3 \
+      --dp ${TP3D_DP:-0.005} --phases 2 --two-phase $m --device cuda \
+      --restart-file /tmp/$name.npz --wall-limit-s ${TP3D_WALL_S:-420} --out $OUT/$name.nc 2>&1 | f | tee $OUT/$name.log | tail -25
+  [ -f $OUT/$name.nc ] || { [ -f /tmp/$name.npz ] && cp /tmp/$name.npz $OUT/tp3d_restart.npz; }
   ;;
 verify)    # this tree's CUDA answers: the gpu-marked tests that need no CPU kernels (batch = solo on CUDA streams, the
            # cell list), and the two-phase CUDA files for CPU = CUDA (compare at home, as in "twophase")
