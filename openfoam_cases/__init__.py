@@ -129,8 +129,12 @@ is NOT yet:
    ``limitVelocity`` fvOption: at 10 m/s (4x the fastest water) the 3 mm p25 roll runs 35 s (the 2 mm sway still
    crawls: the cap leaves the face flux, which sets the Courant number), and at 4 mm the
    cap is bit-for-bit inert until the first jet (32 s) and then changes P1 by what the motion table's sampling
-   alone changes (TIMINGS.md, Run K). It is opt-in: it also keeps a real divergence from blowing up, so the
-   watchdog no longer sees it (the SI case at rest then ends with P1 in the tens of kPa).
+   alone changes (TIMINGS.md, Run K). It is opt-in: it also keeps a real divergence from blowing up (the SI
+   case at rest then ends with P1 in the tens of kPa), so a capped case is watched: it logs max |U| every
+   step, and the run is stopped as diverged when the cap holds unbroken past ``velocity_cap_hold_s`` (0.5 s,
+   half the slowest paper period; the SI case at rest holds it from its first step); the share of steps at the
+   cap and the longest hold go into the probe file and the stability table (``run`` module docstring,
+   TIMINGS.md Run L). The paper campaign runs its 8.66 deg rolls capped, every mesh of a series alike.
 
 3D (``dim = 3``): the section extruded over the tank length (0.38 m) with front/back walls,
 gauges as patchProbes on the side wall at their y; same generator, same workflow rule

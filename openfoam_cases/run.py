@@ -93,7 +93,12 @@ class OpenFOAMNotFoundError(OpenFOAMError):
 
 
 class OpenFOAMRunError(OpenFOAMError):
-    pass
+    """The solver failed or stopped early; ``t_s`` / ``step``: the simulated time (s) and time step where it did,
+    where known (what sloshing.status records; the message names them too)."""
+
+    def __init__(self, message: str, t_s: float | None = None, step: int | None = None):
+        super().__init__(message)
+        self.t_s, self.step = t_s, step
 
 
 class OpenFOAMDivergedError(OpenFOAMRunError):
@@ -402,16 +407,16 @@ def run_case(case_dir: str | Path, threads: int = 1, progress: bool = True, prog
                 signal.signal(signal.SIGTERM, old_term)
     if diverged:
         raise OpenFOAMDivergedError(f"{solver} diverged: {diverged}; killed after {time.perf_counter() - t0:.0f} s wall;"
-                                    f" see {log}")
+                                    f" see {log}", t_s=watch.t, step=watch.step)
     wall = time.perf_counter() - t0
     rc = proc.returncode
     tail = _log_tail(log)
     t_last = _last_time(log)
     if rc != 0 or "FOAM FATAL" in tail or "Floating point exception" in tail:
         where = f" at t = {t_last:g} s of {end:g} s" if t_last is not None else ""
-        raise OpenFOAMRunError(f"{solver} failed (exit {rc}){where}; see {log}")
+        raise OpenFOAMRunError(f"{solver} failed (exit {rc}){where}; see {log}", t_s=t_last)
     if t_last is None or t_last < end - 1e-6 * max(end, 1.0) - 1e-9:
-        raise OpenFOAMRunError(f"{solver} stopped at t = {t_last} s before the end time {end} s; see {log}")
+        raise OpenFOAMRunError(f"{solver} stopped at t = {t_last} s before the end time {end} s; see {log}", t_s=t_last)
     txt = log.read_text(errors="replace")
     n_steps = len(_TIME_RE.findall(txt))
     m = re.search(r"Version:\s*(v?\d[\w.+-]*)", txt)

@@ -40,7 +40,7 @@ import pandas as pd
 from sloshing import outputs
 
 __all__ = ["STATUS_NAME", "RunStatus", "StatusError", "StabilityError", "status_path", "write_status", "read_status",
-           "recording", "record_outcome", "gather", "stability_table", "check", "variant_of", "where_when"]
+           "recording", "record_outcome", "gather", "stability_table", "check", "variant_of", "where_when", "stop_of"]
 
 STATUS_NAME = "status.json"
 STATES = ("running", "complete", "diverged", "failed", "interrupted")
@@ -177,6 +177,16 @@ def where_when(message: str) -> tuple[float | None, int | None]:
     return tv, (int(s.group(1)) if s else None)
 
 
+def stop_of(error: BaseException | str) -> tuple[float | None, int | None]:
+    """The simulated time and step at which a run stopped: the error's own ``t_s`` / ``step`` attributes where it
+    has them (sph.SimulationError, openfoam_cases' run errors), else what its message names (:func:`where_when`)."""
+    t, s = getattr(error, "t_s", None), getattr(error, "step", None)
+    if t is None or s is None:
+        tm, sm = where_when(str(error).splitlines()[0] if str(error) else "")
+        t, s = (tm if t is None else t), (sm if s is None else s)
+    return (None if t is None else float(t)), (None if s is None else int(s))
+
+
 def guard_counts(attrs) -> dict:
     """The guards' counts a probe file carries, as RunStatus fields: SPH's set-aside particles (and the first
     one) and skin overruns, interFoam's velocity-cap share and longest hold; none for a file without them."""
@@ -264,7 +274,7 @@ class recording:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         st.error = msg
         st.reached_end = False
-        st.t_stop_s, st.step_stop = where_when(msg)
+        st.t_stop_s, st.step_stop = stop_of(exc)
         interrupted = isinstance(exc, (KeyboardInterrupt, SystemExit)) or bool(self.is_interrupt(exc))
         diverged = not interrupted and bool(self.is_divergence(exc))
         st.state = "interrupted" if interrupted else "diverged" if diverged else "failed"
@@ -302,7 +312,7 @@ def record_outcome(probes_out: str | Path, *, run: str, solver: str, spec: dict,
     else:
         msg = str(error).splitlines()[0] if str(error) else type(error).__name__
         st.state, st.reached_end, st.error = ("diverged" if diverged else "failed"), False, msg
-        st.t_stop_s, st.step_stop = where_when(msg)
+        st.t_stop_s, st.step_stop = stop_of(error)
         if st.t_reached_s is None:
             st.t_reached_s = st.t_stop_s
         if st.n_steps is None:

@@ -43,7 +43,12 @@ __version__ = "0.2.0"
 
 
 class SimulationError(RuntimeError):
-    """The run blew up (CLI: non-zero exit, no output written)."""
+    """The run blew up (CLI: non-zero exit, no output written). ``t_s`` / ``step``: the simulated time [s] and
+    step of the blow-up where known (what sloshing.status records; the message names them too)."""
+
+    def __init__(self, message: str, t_s: float | None = None, step: int | None = None):
+        super().__init__(message)
+        self.t_s, self.step = t_s, step
 
 
 class WallLimitReached(RuntimeError):
@@ -685,7 +690,8 @@ class Solver:
             if code == ERR_SKIN_OVERRUN and self.cfg.numerics.skin_overrun == "rebuild":
                 self.recover_skin_overrun(f"t = {t:.6f} s, step {step}; {where}")
                 return True
-            raise SimulationError(f"blow-up at t = {t:.6f} s, step {step}: {ERR_TEXT.get(code, code)}; {where}")
+            raise SimulationError(f"blow-up at t = {t:.6f} s, step {step}: {ERR_TEXT.get(code, code)}; {where}",
+                                  t_s=t, step=step)
         return False
 
     def recover_skin_overrun(self, where: str) -> None:
@@ -750,7 +756,7 @@ class Solver:
         t_new = self.time_now()
         if t_new <= t_sim and t_new < t_target - 1e-12 and not repaired:
             self.check_error()
-            raise SimulationError(f"no progress at t = {t_new:.6f} s (dt = 0)")
+            raise SimulationError(f"no progress at t = {t_new:.6f} s (dt = 0)", t_s=t_new)
         return t_new
 
     def report_progress(self, t_sim: float, wall_s: float, last_frac: float, t_target: float, tag: str = "") -> float:

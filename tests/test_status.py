@@ -204,3 +204,20 @@ def test_cli_stability_table_of_any_runs(tmp_path, capsys):
         cli.main(["stability", str(tmp_path / "nowhere" / "probes.nc"), "--out", str(tmp_path / "u.csv")])
     assert e.value.code == 2 and not (tmp_path / "u.csv").exists()
     assert "no status record" in capsys.readouterr().err
+
+
+def test_stop_time_from_the_error_itself_before_its_message(tmp_path):
+    """A solver error that carries its stop (sph.SimulationError, openfoam_cases' OpenFOAMRunError: t_s, step) is
+    recorded from those, whatever its message says; one without them from the message (status.where_when)."""
+    import sph
+    import openfoam_cases as oc
+
+    e = sph.SimulationError("blow-up somewhere (a message without numbers)", t_s=3.25, step=4100)
+    assert status.stop_of(e) == (3.25, 4100)
+    assert status.stop_of(oc.OpenFOAMDivergedError("interFoam diverged: ... at t = 9 s (time step 7)", t_s=8.5)) == (8.5, 7)
+    assert status.stop_of(Blowup("blow-up at t = 1.230000 s, step 321: x")) == (1.23, 321)
+    assert status.stop_of("no numbers here") == (None, None)
+    with pytest.raises(sph.SimulationError):  # not a divergence to this record (_run's is Blowup): re-raised
+        _run(tmp_path, "x", fail=sph.SimulationError("it blew up", t_s=1.2, step=300))
+    doc = json.loads(status.status_path(tmp_path / "x" / "probes.nc").read_text())
+    assert doc["state"] == "failed" and doc["t_stop_s"] == 1.2 and doc["step_stop"] == 300
