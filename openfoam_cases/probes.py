@@ -57,6 +57,8 @@ from foamlib import FoamFieldFile, FoamFile
 
 from sloshing.probes import Snapshot, surface_z_m
 
+from . import case as ocase
+
 __all__ = ["ProbeReadError", "read_probe_dir", "read_case_probes", "field_times", "match_snapshot_times",
            "snapshot_lag_s", "read_snapshots", "level_offset_pa", "case_level_offset_pa", "on_times",
            "LEVEL_DRY_ALPHA", "at_cap", "velocity_cap_counts", "read_velocity_cap"]
@@ -182,7 +184,7 @@ def read_velocity_cap(case_dir: str | Path, meta: dict) -> dict:
     t, v = read_probe_dir(case_dir, "velocityCapWatch", "fieldMinMax.dat", n_expected=2)
     out = velocity_cap_counts(t, v[:, 1], float(s["velocity_limit_m_s"]) * float(s["length_scale"]))
     return {"velocity_limit_m_s": float(s["velocity_limit_m_s"]),
-            "velocity_cap_hold_s": float(s.get("velocity_cap_hold_s", 0.5))} | out
+            "velocity_cap_hold_s": float(s.get("velocity_cap_hold_s", ocase.CAP_HOLD_S))} | out
 
 
 def on_times(t: np.ndarray, t_samples: np.ndarray, v: np.ndarray) -> np.ndarray:

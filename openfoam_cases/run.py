@@ -43,12 +43,12 @@ max velocity Co * cell / deltaT, and when deltaT began to fall (the last step at
 still >= half its median over the previous ~500 steps).
 
 Velocity-cap watch (``CaseSettings.velocity_limit_m_s``): the case logs max |U| after every step
-(``case.velocity_cap_watch``); a step whose max equals the cap is one the cap acted in. The watch counts
-them (share of steps, simulated time under the cap, the longest unbroken hold and where it began) and
-stops the run as diverged when the cap holds without a break for longer than ``cap_hold_s`` (default
+(``case.velocity_cap_watch``); a step whose max equals the cap is one the cap acted in. The watch stops
+the run as diverged when the cap holds without a break for longer than ``cap_hold_s`` (default
 :data:`case.CAP_HOLD_S`, ``CaseSettings.velocity_cap_hold_s``): a divergence the cap would
 otherwise hide (the SI case at rest is held at the cap from its first steps: 2,210 of 2,212 steps in
-0.23 s). The counts go into the probe file's attributes (``probes.read_velocity_cap``).
+0.23 s). ``probes.read_velocity_cap`` counts them from the same values' file (share of steps, simulated
+time under the cap, the longest unbroken hold and where it began) into the probe file's attributes.
 """
 
 from __future__ import annotations

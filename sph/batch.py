@@ -217,8 +217,6 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                     solvers[k].wall_time = wall0[k] + _time.perf_counter() - t0
                 times = {results[k].job.name: solvers[k].time_now() for k in [i, *stopped]}
                 names = ", ".join(f"{name} at t = {t:.4f} s" for name, t in times.items())
-                stop = WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
-                                        f"for {names}; run again to resume")
-                stop.times_s = times
-                raise stop
+                raise WallLimitReached(f"wall limit {s.cfg.control.wall_limit_s:g} s reached: restart files written "
+                                       f"for {names}; run again to resume", times_s=times)
     return results

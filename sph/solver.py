@@ -53,7 +53,13 @@ class SimulationError(RuntimeError):
 
 class WallLimitReached(RuntimeError):
     """The run stopped at its wall limit (Control.wall_limit_s) with its restart file written: not a blow-up;
-    the same call again resumes it (CLI: exit 75, no output written)."""
+    the same call again resumes it (CLI: exit 75, no output written). ``t_s`` / ``step``: where one run stopped
+    (as SimulationError's); ``times_s``: a batch's runs still going, name -> simulated time [s] (empty otherwise)."""
+
+    def __init__(self, message: str, t_s: float | None = None, step: int | None = None,
+                 times_s: dict[str, float] | None = None):
+        super().__init__(message)
+        self.t_s, self.step, self.times_s = t_s, step, dict(times_s or {})
 
 
 def resolve_device(name):
@@ -792,7 +798,7 @@ class Solver:
                                                        last_report, t_target)
                 if self.restart_tick(self.wall_time + _time.perf_counter() - t0w):
                     self.wall_time += _time.perf_counter() - t0w
-                    raise WallLimitReached(self.wall_limit_message())
+                    raise WallLimitReached(self.wall_limit_message(), t_s=self.time_now(), step=self.steps_done())
         wp.synchronize_device(self.device)
         self.wall_time += _time.perf_counter() - t0w
         self.check_error()

@@ -61,8 +61,8 @@ def main():
         results = execute(pairs, progress=True, on_written=written, stale_restart="set_aside", on_failed=failed)
     except sph.WallLimitReached as e:
         for name, rec in recs.items():   # the runs still going: interrupted at their own time, resumed next call
-            t = getattr(e, "times_s", {}).get(name)
-            own = e if t is None else sph.WallLimitReached(f"restart file written at t = {t:.4f} s; {e}")
+            t = e.times_s.get(name)
+            own = e if t is None else sph.WallLimitReached(f"restart file written at t = {t:.4f} s; {e}", t_s=t)
             rec.__exit__(type(own), own, None)
         raise
     bad = [r for r in results if not r.ok]
