@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Packs Snakemake and what it needs as Python 3.12 wheels for the GPU machine (no package index there) into
+# Packs Snakemake and what it needs, and tyro (sph's CLI: `python -m sph run`), as Python 3.12 wheels for the GPU machine (no package index there) into
 # .gpu/whl (git-ignored), for benchmarks/gpu_session.sh's "workflow" phase. Pure-Python wheels are built from
 # this checkout's Snakemake version; the compiled ones are fetched for cp312. PuLP (16 MB, Snakemake's ILP
 # scheduler) is left out: the phase runs with --scheduler greedy. PyYAML is on the GPU machine; rpds-py and
@@ -10,9 +10,10 @@ root=$(git rev-parse --show-toplevel)
 cd "$root"
 py=${PYTHON:-.venv/bin/python}
 ver=$($py -c 'import snakemake; print(snakemake.__version__)')
+tyro_ver=$($py -c 'import importlib.metadata as m; print(m.version("tyro"))')
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-$py -m pip wheel -q -w "$work/all" "snakemake==$ver"
+$py -m pip wheel -q -w "$work/all" "snakemake==$ver" "tyro==$tyro_ver"
 mkdir -p .gpu/whl
 rm -f .gpu/whl/*.whl
 find "$work/all" -name '*-none-any.whl' ! -name 'pulp-*' -exec cp {} .gpu/whl/ \;
