@@ -454,8 +454,10 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
     the cell counts, Celik eq. 1), over ``window_s`` with the cycle count the comparison uses
     (up to nine). One row per (probe, quantity): the three runs and values (finest first), the
     grid sizes and refinement ratios, status, apparent order p, the extrapolated value, GCI_fine
-    (Pa and relative) and the band [phi1 - GCI, phi1 + GCI]; where no GCI exists (oscillatory,
-    order out of range, too few grids, ...) the band is empty and ``message`` says why.
+    (Pa and relative), the band's half-width ``u_pa`` and its kind ``u_method`` (``sloshing.gci``:
+    GCI_fine, or for oscillatory convergence half the oscillation's range, Stern et al. 2001) and
+    the band [phi1 - u, phi1 + u]; where there is none (order out of range, too few grids, ...)
+    the band is empty and ``message`` says why.
     """
     from sloshing import gci
 
@@ -464,8 +466,8 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
     head = {"series": " ".join(names), "comparison": comparison or "", "window_start_s": t_start,
             "window_end_s": t_end, "n_cycles": n_cyc}
     cols = ["probe", "quantity", "run1", "run2", "run3", "h1_m", "h2_m", "h3_m", "r21", "r32", "phi1_pa", "phi2_pa",
-            "phi3_pa", "status", "p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "band_lo_pa", "band_hi_pa",
-            "gci_conservative_pa", "message"]
+            "phi3_pa", "status", "p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "u_method", "band_lo_pa",
+            "band_hi_pa", "gci_conservative_pa", "message"]
     probe_names = [str(p) for p in dss[0]["probe"].values]
     if len(dss) < 3:
         rows = [{"probe": pr, "quantity": q, "status": "not enough grids",
@@ -488,9 +490,10 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
     tab["run1"], tab["run2"], tab["run3"] = names[:3]  # probe_table sorts by cell count; checked above to agree
     tab["r21"] = tab["h2_m"] / tab["h1_m"]
     tab["r32"] = tab["h3_m"] / tab["h2_m"]
-    ok = tab["gci_fine_pa"].notna()
-    tab["band_lo_pa"] = np.where(ok, tab["phi1_pa"] - tab["gci_fine_pa"], np.nan)
-    tab["band_hi_pa"] = np.where(ok, tab["phi1_pa"] + tab["gci_fine_pa"], np.nan)
+    u = pd.to_numeric(tab["u_pa"], errors="coerce")
+    tab["u_method"] = tab["u_method"].fillna("")
+    tab["band_lo_pa"] = np.where(u.notna(), tab["phi1_pa"] - u, np.nan)
+    tab["band_hi_pa"] = np.where(u.notna(), tab["phi1_pa"] + u, np.nan)
     if len(dss) > 3:
         tab["message"] = tab["message"] + f" (three finest of {len(dss)} runs)"
     for k, v in head.items():
@@ -499,19 +502,24 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
 
 
 def reference_bands(table: pd.DataFrame, gci_table: pd.DataFrame | None, no_band: str | None) -> pd.DataFrame:
-    """The comparison table with the reference's GCI error bar and each row's verdict against it.
+    """The comparison table with the reference's numerical error bar and each row's verdict against it.
 
-    Per quantity q in (mean, mean_peak), columns ``ref_<q>_gci_pa``, ``ref_<q>_band_lo_pa``,
-    ``ref_<q>_band_hi_pa``, ``<q>_dev_over_ref_gci`` ((value - phi1) / GCI), ``<q>_vs_ref_band``
+    Per quantity q in (mean, mean_peak), columns ``ref_<q>_u_pa`` (the band's half-width U),
+    ``ref_<q>_u_method`` (``GCI_fine``, Celik et al. 2008; ``oscillation half-range`` where the
+    series converges oscillatorily, Stern et al. 2001, ``sloshing.gci``), ``ref_<q>_gci_pa``
+    (GCI_fine alone: empty where it does not exist), ``ref_<q>_band_lo_pa``,
+    ``ref_<q>_band_hi_pa``, ``<q>_dev_over_ref_u`` ((value - phi1) / U), ``<q>_vs_ref_band``
     ("inside" / "outside" for candidates, "reference" for the reference, "no band" where none
     exists) and ``ref_<q>_band_note`` (the GCI's one-line message, or why there is no band). The
-    band is [phi1 - GCI_fine, phi1 + GCI_fine], inclusive. The GCI table's fine-grid value must
-    be the reference's value in the table (same file, window and cycles), else ValueError.
+    band is [phi1 - U, phi1 + U], inclusive. A GCI table without ``u_pa`` (written before it
+    existed) gives U = GCI_fine. The GCI table's fine-grid value must be the reference's value in
+    the table (same file, window and cycles), else ValueError.
     """
     out = table.copy()
     ref_rows = out["role"] == "reference"
     for q, col in GCI_QUANTITIES.items():
-        gci_pa, lo, hi, dev = (np.full(len(out), np.nan) for _ in range(4))
+        gci_pa, u_pa, lo, hi, dev = (np.full(len(out), np.nan) for _ in range(5))
+        method = np.array([""] * len(out), dtype=object)
         verdict = np.array(["no band"] * len(out), dtype=object)
         note = np.array([no_band or ""] * len(out), dtype=object)
         for i, (probe, value, is_ref) in enumerate(zip(out["probe"], out[col], ref_rows)):
@@ -529,15 +537,19 @@ def reference_bands(table: pd.DataFrame, gci_table: pd.DataFrame | None, no_band
                                  f"({value:.6g} Pa): it was computed from another file, window or cycle count")
             if is_ref:
                 verdict[i] = "reference"
-            if not np.isfinite(g["gci_fine_pa"]):
+            gci_pa[i] = g["gci_fine_pa"]
+            u = float(g["u_pa"]) if "u_pa" in g.index else float(g["gci_fine_pa"])
+            if not np.isfinite(u):
                 if not is_ref:
                     verdict[i] = f"no band ({g['status']})"
                 continue
-            gci_pa[i], lo[i], hi[i] = g["gci_fine_pa"], g["band_lo_pa"], g["band_hi_pa"]
-            if g["gci_fine_pa"] > 0:
-                dev[i] = (value - g["phi1_pa"]) / g["gci_fine_pa"]
+            u_pa[i], lo[i], hi[i] = u, g["phi1_pa"] - u, g["phi1_pa"] + u
+            method[i] = str(g["u_method"]) if "u_method" in g.index and isinstance(g["u_method"], str) else "GCI_fine"
+            if u > 0:
+                dev[i] = (value - g["phi1_pa"]) / u
             if not is_ref:
                 verdict[i] = "inside" if lo[i] <= value <= hi[i] else "outside"
-        out[f"ref_{q}_gci_pa"], out[f"ref_{q}_band_lo_pa"], out[f"ref_{q}_band_hi_pa"] = gci_pa, lo, hi
-        out[f"{q}_dev_over_ref_gci"], out[f"{q}_vs_ref_band"], out[f"ref_{q}_band_note"] = dev, verdict, note
+        out[f"ref_{q}_u_pa"], out[f"ref_{q}_u_method"], out[f"ref_{q}_gci_pa"] = u_pa, method, gci_pa
+        out[f"ref_{q}_band_lo_pa"], out[f"ref_{q}_band_hi_pa"] = lo, hi
+        out[f"{q}_dev_over_ref_u"], out[f"{q}_vs_ref_band"], out[f"ref_{q}_band_note"] = dev, verdict, note
     return out

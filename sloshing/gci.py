@@ -21,10 +21,16 @@ Fs = 1.25 for three grids, Roache 1997):
     GCI_fine21 = Fs e_a21 / (r21^p - 1)       (relative; times |phi1| in the quantity's units).
 
 Where the extrapolation does not apply, :func:`gci` says so instead of giving a number
-that looks like an error bar:
+that looks like an error bar. ``u_abs`` is the uncertainty a band is drawn with (quantity's
+units): GCI_fine where it exists, 0 when converged, the oscillation's half-range when
+oscillatory, None otherwise; ``u_method`` names which.
 
 * ``oscillatory``: s < 0 (the solution does not change monotonically with the grid;
-  Celik: "oscillatory convergence", the order is not defined);
+  Celik: "oscillatory convergence", the order is not defined). No GCI; the uncertainty is
+  then bounded by half the range of the oscillation, U = (S_U - S_L)/2 with S_U, S_L the
+  largest and smallest of the three solutions (Stern, Wilson, Coleman & Paterson 2001,
+  "Comprehensive approach to verification and validation of CFD simulations - Part 1",
+  J. Fluids Eng. 123, 793-802, doi:10.1115/1.1412235, section on oscillatory convergence);
 * ``converged``: eps21 = eps32 = 0 to round-off (no discretisation error measurable);
 * ``indeterminate``: only one of eps21, eps32 is zero (no ratio, no order);
 * ``order out of range``: monotone, but p <= ``p_min`` or p > ``p_max``
@@ -61,6 +67,8 @@ class GCIResult:
     gci_fine_abs: float | None  # GCI in the quantity's units: gci_fine * |phi1|
     gci_conservative_abs: float | None  # formal order, Fs = 3 (order out of range only)
     message: str  # one line for a table or a report
+    u_abs: float | None = None  # the band's half-width: GCI_fine, or the oscillation half-range (module docstring)
+    u_method: str = ""  # "GCI_fine" | "oscillation half-range" | "converged" | "" (no band)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -116,15 +124,18 @@ def gci(h, phi, *, formal_order: float = 2.0, p_min: float = 0.5, p_max: float |
     ratio_note = f" (r21 = {r21:.3g}, r32 = {r32:.3g}; Celik: r > 1.3)" if min(r21, r32) < 1.3 else ""
     if abs(eps21) <= round_off * scale and abs(eps32) <= round_off * scale:
         return GCIResult(status="converged", p=None, message="no change between the grids (round-off): converged",
+                         u_abs=0.0, u_method="converged",
                          **base, **{**none, "gci_fine": 0.0, "gci_fine_abs": 0.0})
     if abs(eps21) <= round_off * scale or abs(eps32) <= round_off * scale:
         return GCIResult(status="indeterminate", p=None, **base, **none,
                          message=f"one grid pair shows no change (phi = {f1:.4g}, {f2:.4g}, {f3:.4g} fine to coarse): "
                                  f"no apparent order, no Richardson extrapolation, no GCI{ratio_note}")
     if eps32 / eps21 < 0:
-        return GCIResult(status="oscillatory", p=None, **base, **none,
+        u_osc = 0.5 * (max(f1, f2, f3) - min(f1, f2, f3))
+        return GCIResult(status="oscillatory", p=None, **base, **none, u_abs=u_osc, u_method="oscillation half-range",
                          message=f"oscillatory convergence (phi = {f1:.4g}, {f2:.4g}, {f3:.4g} fine to coarse): "
-                                 f"no apparent order, no Richardson extrapolation, no GCI{ratio_note}")
+                                 f"no apparent order, no Richardson extrapolation, no GCI; oscillation bound "
+                                 f"U = (max - min)/2 = {u_osc:.3g} (Stern et al. 2001){ratio_note}")
     p = apparent_order(r21, r32, eps21, eps32)
     if p is None:
         return GCIResult(status="not converged", p=None, **base, **none,
@@ -141,7 +152,7 @@ def gci(h, phi, *, formal_order: float = 2.0, p_min: float = 0.5, p_max: float |
     g = fs * e_a21 / (rp - 1.0) if e_a21 is not None else None
     g_abs = fs * abs(eps21) / (rp - 1.0)
     return GCIResult(status="ok", p=p, phi_ext=phi_ext, e_ext21=e_ext, gci_fine=g, gci_fine_abs=g_abs,
-                     gci_conservative_abs=None, **base,
+                     gci_conservative_abs=None, u_abs=g_abs, u_method="GCI_fine", **base,
                      message=f"p = {p:.3g}, phi_ext = {phi_ext:.4g}, GCI_fine = {g_abs:.3g}"
                              + (f" ({100 * g:.3g} %)" if g is not None else "") + ratio_note)
 
@@ -157,7 +168,8 @@ def probe_table(datasets, t_start: float, t_end: float, period: float | None = N
     (``sloshing.metrics.mean_pressure``); mean peak over ``n_cycles`` periods from
     ``t_start`` (``sloshing.metrics.mean_peak_pressure``; skipped when ``period`` is None).
     Returns a ``pandas.DataFrame``: probe, quantity, h1..h3 (m), phi1..phi3 (Pa, finest
-    first), status, p, phi_ext, gci_fine_pa, gci_fine_rel, gci_conservative_pa, message.
+    first), status, p, phi_ext, gci_fine_pa, gci_fine_rel, gci_conservative_pa, u_pa, u_method
+    (the band's half-width and its kind, :class:`GCIResult`), message.
     """
     import pandas as pd
 
@@ -196,5 +208,6 @@ def probe_table(datasets, t_start: float, t_end: float, period: float | None = N
             rows.append({"probe": probe, "quantity": q, "h1_m": r.h[0], "h2_m": r.h[1], "h3_m": r.h[2],
                          "phi1_pa": r.phi[0], "phi2_pa": r.phi[1], "phi3_pa": r.phi[2], "status": r.status,
                          "p": r.p, "phi_ext_pa": r.phi_ext, "gci_fine_pa": r.gci_fine_abs, "gci_fine_rel": r.gci_fine,
-                         "gci_conservative_pa": r.gci_conservative_abs, "message": r.message})
+                         "gci_conservative_pa": r.gci_conservative_abs, "u_pa": r.u_abs, "u_method": r.u_method,
+                         "message": r.message})
     return pd.DataFrame(rows)

@@ -159,8 +159,9 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
                 ax.annotate(f"reference {ref['run'].iloc[0]}", (ref["wall_time_s"].iloc[0], 0.02),
                             xycoords=("data", "axes fraction"), fontsize=6, rotation=90, va="bottom", ha="right", color="0.3")
             band = np.nan
-            if err == "mean_peak_abs_error_pa" and "ref_mean_peak_gci_pa" in g and g["ref_mean_peak_gci_pa"].notna().any():
-                band = float(g["ref_mean_peak_gci_pa"].dropna().iloc[0])
+            ucol = "ref_mean_peak_u_pa" if "ref_mean_peak_u_pa" in g else "ref_mean_peak_gci_pa"
+            if err == "mean_peak_abs_error_pa" and ucol in g and g[ucol].notna().any():
+                band = float(g[ucol].dropna().iloc[0])
             positive = len(cand) and (cand[err] > 0).all()
             if len(cand):
                 ax.set_xscale("log")
@@ -241,6 +242,12 @@ def mesh_convergence(table: pd.DataFrame, path: str | Path, gci: pd.DataFrame | 
                         ax.plot([0.0], [r["phi_ext_pa"]], ls="none", marker=st["marker"], mfc="none", color=st["color"],
                                 ms=7, label="Richardson, h = 0")
                     title += f": ± {r['gci_fine_pa']:.3g} Pa (p = {r['p']:.2f})"
+                elif np.isfinite(r.get("u_pa", np.nan)):  # oscillatory: half the range (Stern et al. 2001)
+                    u = float(r["u_pa"])
+                    ax.axhspan(phi[0] - u, phi[0] + u, color=st["color"], alpha=0.07, lw=0, hatch="//")
+                    ax.errorbar([h[0]], [phi[0]], yerr=[u], color=st["color"], capsize=5, lw=2, ls="none", zorder=5,
+                                label="finest ± U (oscillation half-range)")
+                    title += f": {r['status']}, ± {u:.3g} Pa (half-range)"
                 else:
                     title += f": {r['status']}" + ("" if r["status"] == "no GCI table" else ", no GCI")
             else:

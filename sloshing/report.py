@@ -53,7 +53,7 @@ def _table(df: pd.DataFrame, left: tuple[str, ...] = ("run", "scene", "engine", 
 
 
 GCI_COLUMNS = ["probe", "quantity", "phi1_pa", "phi2_pa", "phi3_pa", "r21", "r32", "status", "p", "phi_ext_pa",
-               "gci_fine_pa", "gci_fine_rel", "band_lo_pa", "band_hi_pa", "gci_conservative_pa"]
+               "gci_fine_pa", "gci_fine_rel", "u_pa", "u_method", "band_lo_pa", "band_hi_pa", "gci_conservative_pa"]
 
 
 def gci_section(g: pd.DataFrame) -> str:
@@ -68,7 +68,9 @@ def gci_section(g: pd.DataFrame) -> str:
             + (f" (the window of comparison <code>{html.escape(str(r0['comparison']))}</code>)" if isinstance(r0["comparison"], str) and r0["comparison"] else "")
             + ". Celik et al. (2008), J. Fluids Eng. 130, 078001: apparent order p by fixed-point iteration, "
             "Richardson extrapolation and GCI_fine = 1.25 |phi1 − phi2| / (r21^p − 1) where p lies in (0.5, 4]; "
-            "otherwise the plain statement below and no band.</p>")
+            "where the three values oscillate (no order), the band is half their range, U = (max − min)/2 (Stern, "
+            "Wilson, Coleman &amp; Paterson 2001, J. Fluids Eng. 123, 793); otherwise the plain statement below and "
+            "no band. The band is phi1 ± u_pa.</p>")
     msgs = "".join(f"<li>{html.escape(str(r['probe']))} {html.escape(str(r['quantity']))}: {html.escape(str(r['message']))}</li>"
                    for _, r in g.iterrows())
     return head + _table(g[[c for c in GCI_COLUMNS if c in g.columns]], left=("probe", "quantity", "status")) + f"<ul>{msgs}</ul>"
@@ -149,10 +151,22 @@ BAND_QUANTITIES = (("mean", "mean_pa", "mean"), ("mean_peak", "mean_peak_pa", "m
 
 
 def _pm(value, gci) -> str:
-    """``value ± GCI`` where the reference has a band, the value alone otherwise."""
+    """``value ± U`` where the reference has a band, the value alone otherwise."""
     if isinstance(gci, (float, np.floating)) and np.isfinite(gci):
         return f"{_fmt(value)} ± {_fmt(gci)}"
     return _fmt(value)
+
+
+def _u(m, q: str):
+    """The reference's band half-width column for quantity ``q`` (``ref_<q>_u_pa``; a metrics file written
+    before it existed has GCI_fine only)."""
+    return m[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in m else m[f"ref_{q}_gci_pa"]
+
+
+def _u_label(r, q: str) -> str:
+    """How the band of row ``r`` was obtained, for a sentence."""
+    meth = r.get(f"ref_{q}_u_method", "GCI_fine")
+    return {"oscillation half-range": "U, oscillation half-range", "converged": "converged"}.get(meth, "GCI")
 
 
 def _no_band_at_all(m: pd.DataFrame) -> str | None:
@@ -162,13 +176,13 @@ def _no_band_at_all(m: pd.DataFrame) -> str | None:
         return "the metrics file has no GCI columns"
     ref = m[m["role"] == "reference"]
     notes = {str(v) for q, _, _ in BAND_QUANTITIES for v in ref[f"ref_{q}_band_note"]}
-    if len(ref) and all(ref[f"ref_{q}_gci_pa"].isna().all() for q, _, _ in BAND_QUANTITIES) and len(notes) == 1:
+    if len(ref) and all(_u(ref, q).isna().all() for q, _, _ in BAND_QUANTITIES) and len(notes) == 1:
         return notes.pop()
     return None
 
 
 def comparison_table(m: pd.DataFrame) -> pd.DataFrame:
-    """The comparison's table for the page: the reference's mean and mean peak as value ± GCI_fine where
+    """The comparison's table for the page: the reference's mean and mean peak as value ± U (GCI_fine, or the oscillation half-range) where
     its mesh series gives one (columns of the metrics CSV); the verdicts are in :func:`band_statements`."""
     cols = ["run", "role", "engine", "solver", "dim", "resolution_m", "probe", "mean_pa", "mean_peak_pa", "n_cycles",
             "rmse_pa", "max_abs_pa", "dominant_frequency_hz", "wall_time_s"]
@@ -176,10 +190,9 @@ def comparison_table(m: pd.DataFrame) -> pd.DataFrame:
     if _no_band_at_all(m) is not None:
         return t
     for q, col, label in BAND_QUANTITIES:
-        g = f"ref_{q}_gci_pa"
-        if g in m.columns and col in t.columns:
-            t[col] = [_pm(v, gg) if role == "reference" else _fmt(v) for v, gg, role in zip(m[col], m[g], m["role"])]
-    return t.rename(columns={"mean_pa": "mean_pa (ref ± GCI)", "mean_peak_pa": "mean_peak_pa (ref ± GCI)"})
+        if col in t.columns:
+            t[col] = [_pm(v, gg) if role == "reference" else _fmt(v) for v, gg, role in zip(m[col], _u(m, q), m["role"])]
+    return t.rename(columns={"mean_pa": "mean_pa (ref ± U)", "mean_peak_pa": "mean_peak_pa (ref ± U)"})
 
 
 def band_statements(m: pd.DataFrame) -> str:
@@ -195,39 +208,40 @@ def band_statements(m: pd.DataFrame) -> str:
     items = []
     for _, r in ref.iterrows():
         for q, col, label in BAND_QUANTITIES:
-            g = r[f"ref_{q}_gci_pa"]
+            g = r[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in r.index else r[f"ref_{q}_gci_pa"]
             note = html.escape(str(r[f"ref_{q}_band_note"])) if isinstance(r[f"ref_{q}_band_note"], str) else ""
             if np.isfinite(g):
-                items.append(f"<li>{html.escape(r['probe'])} {label}: {_fmt(r[col])} ± {_fmt(g)} Pa, band "
+                items.append(f"<li>{html.escape(r['probe'])} {label}: {_fmt(r[col])} ± {_fmt(g)} Pa ({_u_label(r, q)}), band "
                              f"[{_fmt(r[f'ref_{q}_band_lo_pa'])}, {_fmt(r[f'ref_{q}_band_hi_pa'])}] Pa "
                              f'<span class="note">({note})</span></li>')
             else:
                 items.append(f"<li>{html.escape(r['probe'])} {label}: {_fmt(r[col])} Pa, <b>no error bar</b>: {note}</li>")
-    parts = [f"<p>Reference <code>{html.escape(str(ref['run'].iloc[0]))}</code>, its grid-convergence error bar "
-             "(GCI_fine, Celik et al. 2008, Fs = 1.25):</p>" if len(ref) else "", f"<ul>{''.join(items)}</ul>"]
+    parts = [f"<p>Reference <code>{html.escape(str(ref['run'].iloc[0]))}</code>, its mesh-series error bar U "
+             "(GCI_fine, Celik et al. 2008, Fs = 1.25; half the range where the series oscillates, Stern et al. "
+             "2001):</p>" if len(ref) else "", f"<ul>{''.join(items)}</ul>"]
     cand = m[m["role"] == "candidate"]
     if not len(cand):
         return "".join(parts)
     head = ("<tr><th class=\"l\">candidate</th><th class=\"l\">probe</th>"
-            + "".join(f"<th>{label} (Pa)</th><th>ref. ± GCI (Pa)</th><th class=\"l\">in the band?</th>"
+            + "".join(f"<th>{label} (Pa)</th><th>ref. ± U (Pa)</th><th class=\"l\">in the band?</th>"
                       for _, _, label in BAND_QUANTITIES) + "</tr>")
     body = []
     for _, r in cand.iterrows():
         cells = [f'<td class="l">{html.escape(str(r["run"]))}</td><td class="l">{html.escape(str(r["probe"]))}</td>']
         for q, col, _ in BAND_QUANTITIES:
-            v, g = str(r[f"{q}_vs_ref_band"]), r[f"ref_{q}_gci_pa"]
+            v, g = str(r[f"{q}_vs_ref_band"]), (r[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in r.index else r[f"ref_{q}_gci_pa"])
             ref_v = ref.loc[ref["probe"] == r["probe"], col]
             bar = _pm(ref_v.iloc[0], g) if np.isfinite(g) and len(ref_v) else "–"
             if v in ("inside", "outside"):
-                dev = r[f"{q}_dev_over_ref_gci"]
+                dev = r[f"{q}_dev_over_ref_u"] if f"{q}_dev_over_ref_u" in r.index else r[f"{q}_dev_over_ref_gci"]
                 verdict = (f'<span class="{"pass" if v == "inside" else "fail"}">{v}</span>'
-                           + (f" ({dev:+.2f} GCI)" if np.isfinite(dev) else ""))
+                           + (f" ({dev:+.2f} U)" if np.isfinite(dev) else ""))
             else:
                 verdict = html.escape(v)
             cells.append(f"<td>{_fmt(r[col])}</td><td>{bar}</td><td class=\"l\">{verdict}</td>")
         body.append(f"<tr>{''.join(cells)}</tr>")
-    parts += ["<p>Each candidate against the reference's band [value − GCI, value + GCI] (inclusive; "
-              "deviation from the reference in units of its GCI):</p>",
+    parts += ["<p>Each candidate against the reference's band [value − U, value + U] (inclusive; "
+              "deviation from the reference in units of U):</p>",
               f'<div style="overflow-x:auto"><table>{head}{"".join(body)}</table></div>']
     return "".join(parts)
 

@@ -12,11 +12,13 @@ Errors per (comparison, run, gauge), against the comparison's reference run:
 * ``mean_peak_error_pa``: candidate minus reference mean peak (mean of nine cycle maxima,
   Trimulyono et al. 2019, §5.1), and ``mean_peak_abs_error_pa`` = its magnitude, the
   figure's second error axis; ``mean_peak_rel_error`` = error / |reference|;
-* the reference's own mesh uncertainty: ``ref_mean_peak_gci_pa``, GCI_fine of its mean peak
-  (Celik et al. 2008, J. Fluids Eng. 130, 078001, eq. 6), from the comparison table or a GCI
-  table given here; a candidate whose |mean-peak error| is below it is as close to the
-  reference as the reference's mesh can tell. There is no GCI of an RMSE, so the RMSE axes
-  carry no band.
+* the reference's own mesh uncertainty: ``ref_mean_peak_u_pa``, the half-width U of its
+  mean peak's band (GCI_fine, Celik et al. 2008, J. Fluids Eng. 130, 078001, eq. 6; or, where
+  the mesh series oscillates, half the oscillation's range, Stern et al. 2001, J. Fluids Eng.
+  123, 793: ``sloshing.gci``), from the comparison table or a GCI table given here; a
+  candidate whose |mean-peak error| is at most U (``mean_peak_within_ref_u``) is as close to
+  the reference as the reference's mesh can tell. There is no band of an RMSE, so the RMSE
+  axes carry none.
 
 Pareto front (:func:`pareto_front`): among one comparison's candidates at one gauge, a run
 is on the front when no other run is at least as fast AND at least as accurate with one of
@@ -43,7 +45,7 @@ _NEED = ("comparison", "run", "role", "engine", "probe", "wall_time_s", "device"
 _KEEP = ("comparison", "run", "role", "engine", "solver", "dim", "resolution_m", "n_elements", "device", "device_kind",
          "probe", "wall_time_s", "wall_per_simulated_s", "rmse_pa", "lag_s", "lag_corrected_rmse_pa", "mean_peak_pa",
          "mean_peak_reference_pa", "mean_peak_error_pa", "mean_peak_abs_error_pa", "mean_peak_rel_error",
-         "ref_mean_peak_gci_pa", "mean_peak_within_ref_gci", "pareto_rmse_pa", "pareto_mean_peak_abs_error_pa",
+         "ref_mean_peak_u_pa", "mean_peak_within_ref_u", "pareto_rmse_pa", "pareto_mean_peak_abs_error_pa",
          "pareto_lag_corrected_rmse_pa")
 
 
@@ -79,8 +81,8 @@ def table(metrics_tables, gci_tables: dict | None = None, probes=("P1", "P2")) -
 
     ``metrics_tables``: comparison tables (DataFrames or CSV paths) as ``campaign.compare``
     writes them. ``gci_tables``: optional {comparison name: GCI table (DataFrame or CSV)} of
-    the comparison's reference; where given it replaces the ``ref_mean_peak_gci_pa`` of the
-    comparison table. Reference rows are kept (role "reference", errors 0) so the figure can
+    the comparison's reference (its ``u_pa``, or ``gci_fine_pa`` in a table written before
+    ``u_pa`` existed); where given it replaces the ``ref_mean_peak_u_pa`` of the comparison table. Reference rows are kept (role "reference", errors 0) so the figure can
     mark the reference's own cost; they take no part in the Pareto front. Raises
     ``ValueError`` (one line) on a table without the columns it needs or without a reference.
     """
@@ -105,19 +107,20 @@ def table(metrics_tables, gci_tables: dict | None = None, probes=("P1", "P2")) -
         with np.errstate(divide="ignore", invalid="ignore"):
             g["mean_peak_rel_error"] = g["mean_peak_error_pa"] / g["mean_peak_reference_pa"].abs()
         g.loc[g["role"] == "reference", "rmse_pa"] = 0.0  # the reference against itself
-        band = g["ref_mean_peak_gci_pa"] if "ref_mean_peak_gci_pa" in g else pd.Series(np.nan, index=g.index)
+        ucol = next((c for c in ("ref_mean_peak_u_pa", "ref_mean_peak_gci_pa") if c in g), None)
+        band = g[ucol] if ucol else pd.Series(np.nan, index=g.index)
         if gci_tables and comp in gci_tables:
             gt = gci_tables[comp]
             gt = pd.read_csv(gt) if isinstance(gt, (str, Path)) else gt
             for c in ("probe", "quantity", "gci_fine_pa"):
                 if c not in gt.columns:
                     raise ValueError(f"speed-vs-error: the GCI table of {comp!r} lacks column {c!r}")
-            mp = gt[gt["quantity"] == "mean_peak"].set_index("probe")["gci_fine_pa"]
+            mp = gt[gt["quantity"] == "mean_peak"].set_index("probe")["u_pa" if "u_pa" in gt.columns else "gci_fine_pa"]
             band = g["probe"].map(mp)
-        g["ref_mean_peak_gci_pa"] = band.astype(float)
-        has = g["ref_mean_peak_gci_pa"].notna() & (g["role"] == "candidate")
-        g["mean_peak_within_ref_gci"] = pd.Series(pd.NA, index=g.index, dtype="boolean")
-        g.loc[has, "mean_peak_within_ref_gci"] = g.loc[has, "mean_peak_abs_error_pa"] <= g.loc[has, "ref_mean_peak_gci_pa"]
+        g["ref_mean_peak_u_pa"] = band.astype(float)
+        has = g["ref_mean_peak_u_pa"].notna() & (g["role"] == "candidate")
+        g["mean_peak_within_ref_u"] = pd.Series(pd.NA, index=g.index, dtype="boolean")
+        g.loc[has, "mean_peak_within_ref_u"] = g.loc[has, "mean_peak_abs_error_pa"] <= g.loc[has, "ref_mean_peak_u_pa"]
         if "lag_corrected_rmse_pa" in g:
             g.loc[g["role"] == "reference", "lag_corrected_rmse_pa"] = 0.0
         for err in [e for e in ERRORS if e in g]:

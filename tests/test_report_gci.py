@@ -87,38 +87,49 @@ def test_converging_series_gives_the_band_and_the_verdicts(tmp_path):
         for q in ("mean", "mean_peak"):
             assert near[f"{q}_vs_ref_band"] == "inside"
             # the candidate is the exact limit: (phi_ext - phi1) / GCI = -1/1.25 to the sampling of the peaks
-            assert near[f"{q}_dev_over_ref_gci"] == pytest.approx(-0.8, abs=0.02)
+            assert near[f"{q}_dev_over_ref_u"] == pytest.approx(-0.8, abs=0.02)
             assert out[f"{q}_vs_ref_band"] == "outside"
-            assert out[f"{q}_dev_over_ref_gci"] == pytest.approx(2.0, abs=0.05)
+            assert out[f"{q}_dev_over_ref_u"] == pytest.approx(2.0, abs=0.05)
     # the coarser interFoam meshes are candidates too: 6 mm is outside the finest mesh's band here
     assert _row(m, series[0]).mean_peak_vs_ref_band == "outside"
 
 
-def test_oscillatory_series_is_stated_in_the_csv_and_the_report(tmp_path):
-    """Mean peak 95, 110, 100 Pa coarse to fine (P1): the change reverses sign -> no order, no band; the CSVs and
-    the page say so plainly, and no '±' number appears for the mean peak."""
+def test_oscillatory_series_gets_the_half_range_band_in_the_csv_and_the_report(tmp_path):
+    """Mean peak 95, 110, 100 Pa of amplitude coarse to fine (P1): the change reverses sign -> no order, no GCI;
+    the band is then half the oscillation's range, U = (max - min)/2 (Stern, Wilson, Coleman & Paterson 2001,
+    J. Fluids Eng. 123, 793, oscillatory convergence), centred on the finest run. Mean peak = amplitude +
+    offset to the 1e-3 sampling of a 1 kHz sine: P1 phi = 103.6, 116.6, 105.9 Pa -> U = 6.5 Pa; a candidate
+    at 105 Pa is inside, one at 135 Pa outside."""
     amps = [95.0, 110.0, 100.0]
     offs = [5 + 1e5 * h ** 2 for h in HS]  # the mean still converges monotonically
-    camp, comp, paths, series = _campaign(tmp_path, amps, offs, [(100.0, 5.0)])
+    camp, comp, paths, series = _campaign(tmp_path, amps, offs, [(100.0, 5.0), (130.0, 5.0)])
     table, g, m = _analyse(tmp_path, camp, comp, paths, series)
     peak = g[(g.quantity == "mean_peak") & g.probe.isin(["P1", "P2"])]
-    assert (peak.status == "oscillatory").all() and peak.gci_fine_pa.isna().all() and peak.band_lo_pa.isna().all()
-    assert peak.message.str.contains("oscillatory convergence").all()
-    # P3 = 0.1 x amplitude + offset: 18.1, 17.6, 15.9 Pa, monotone but of apparent order far above 2 x 2
+    assert (peak.status == "oscillatory").all() and peak.gci_fine_pa.isna().all()
+    assert (peak.u_method == "oscillation half-range").all()
+    assert peak.message.str.contains("oscillatory convergence").all() and peak.message.str.contains("Stern").all()
+    p1 = peak[peak.probe == "P1"].iloc[0]
+    assert p1.u_pa == pytest.approx(0.5 * ((110 + 5 + 1e5 * HS[1] ** 2) - (95 + 5 + 1e5 * HS[0] ** 2)), abs=0.05)
+    assert p1.band_lo_pa == pytest.approx(p1.phi1_pa - p1.u_pa) and p1.band_hi_pa == pytest.approx(p1.phi1_pa + p1.u_pa)
+    # P3 = 0.1 x amplitude + offset: 18.1, 17.6, 15.9 Pa, monotone but of apparent order far above 2 x 2: no band
     p3 = g[(g.quantity == "mean_peak") & (g.probe == "P3")].iloc[0]
-    assert p3.status == "order out of range" and np.isnan(p3.gci_fine_pa) and p3.gci_conservative_pa > 0
+    assert p3.status == "order out of range" and np.isnan(p3.gci_fine_pa) and np.isnan(p3.u_pa) and p3.gci_conservative_pa > 0
     assert _row(m, "sph-0", "P3").mean_peak_vs_ref_band == "no band (order out of range)"
-    assert (g[g.quantity == "mean"].status == "ok").all()
-    cand = _row(m, "sph-0")
-    assert cand.mean_peak_vs_ref_band == "no band (oscillatory)" and "oscillatory" in cand.ref_mean_peak_band_note
-    assert cand.mean_vs_ref_band in ("inside", "outside")
+    assert (g[g.quantity == "mean"].status == "ok").all() and (g[g.quantity == "mean"].u_method == "GCI_fine").all()
+    near, far = _row(m, "sph-0"), _row(m, "sph-1")
+    assert near.mean_peak_vs_ref_band == "inside" and far.mean_peak_vs_ref_band == "outside"
+    assert near.ref_mean_peak_u_method == "oscillation half-range" and np.isnan(near.ref_mean_peak_gci_pa)
+    assert near.ref_mean_peak_u_pa == pytest.approx(p1.u_pa, rel=1e-12)
+    assert far.mean_peak_dev_over_ref_u == pytest.approx((135.0 - p1.phi1_pa) / p1.u_pa, abs=0.02)
+    assert near.mean_vs_ref_band in ("inside", "outside")
     plots.mesh_convergence(table, tmp_path / "conv.png", gci=g, metrics=m)
     html = _report(tmp_path, camp, comp, paths, m, table, g)
-    assert "no error bar</b>: oscillatory convergence" in html
-    assert (f"<td>{report._fmt(cand.mean_peak_pa)}</td><td>–</td><td class=\"l\">no band (oscillatory)</td>") in html
     ref = _row(m, series[-1])
+    assert (f"{report._fmt(ref.mean_peak_pa)} ± {report._fmt(ref.ref_mean_peak_u_pa)} Pa (U, oscillation half-range)"
+            in html)
+    assert "no error bar</b>: apparent order" in html  # P3's mean peak
     assert f"{report._fmt(ref.mean_pa)} ± {report._fmt(ref.ref_mean_gci_pa)}" in html
-    assert f"{report._fmt(ref.mean_peak_pa)} ±" not in html
+    assert '<span class="fail">outside</span>' in html and '<span class="pass">inside</span>' in html
 
 
 def _report(tmp_path, camp, comp, paths, m, table, g):
@@ -154,7 +165,7 @@ def test_report_shows_the_bar_and_each_candidates_verdict(tmp_path):
     assert html.count('<span class="pass">inside</span>') >= 6  # sph-0: 3 gauges x 2 quantities
     assert html.count('<span class="fail">outside</span>') >= 6  # sph-1 (and the coarse meshes)
     near = _row(m, "sph-0")
-    assert f'<span class="pass">inside</span> ({near.mean_peak_dev_over_ref_gci:+.2f} GCI)' in html
+    assert f'<span class="pass">inside</span> ({near.mean_peak_dev_over_ref_u:+.2f} U)' in html
     p1 = g[(g.probe == "P1") & (g.quantity == "mean")].iloc[0]
     assert report._fmt(p1.phi_ext_pa) in html and "Grid-convergence index of the finest mesh" in html
     assert html.count("data:image/png;base64") == 4  # section, overlay, speed-vs-error, mesh convergence
@@ -252,9 +263,14 @@ def test_each_reference_gets_the_gci_of_its_own_series(tmp_path):
     ma, mb = (pd.read_csv(p) for p in metrics_paths)
     # A: order 2 exactly, the candidate at the Richardson limit is inside (Celik eq. 6: |dev| = 1/1.25 GCI)
     assert _row(ma, "A-sph-0").mean_peak_vs_ref_band == "inside"
-    assert _row(ma, "A-sph-0").mean_peak_dev_over_ref_gci == pytest.approx(-1 / 1.25, rel=1e-3)
-    # B: oscillatory mean peak at P1, no band; its mean's band is B's own GCI, not A's
-    assert _row(mb, "B-sph-0").mean_peak_vs_ref_band == "no band (oscillatory)"
+    assert _row(ma, "A-sph-0").mean_peak_dev_over_ref_u == pytest.approx(-1 / 1.25, rel=1e-3)
+    # B: oscillatory mean peak at P1, banded by B's own half-range (Stern et al. 2001); its mean's band is B's
+    # own GCI, not A's
+    b0, gbp = _row(mb, "B-sph-0"), pd.read_csv(series[1]["gci"]).query("probe == 'P1' and quantity == 'mean_peak'").iloc[0]
+    assert gbp.status == "oscillatory" and b0.ref_mean_peak_u_method == "oscillation half-range"
+    assert b0.ref_mean_peak_u_pa == pytest.approx(0.5 * (max(gbp.phi1_pa, gbp.phi2_pa, gbp.phi3_pa)
+                                                         - min(gbp.phi1_pa, gbp.phi2_pa, gbp.phi3_pa)), rel=1e-12)
+    assert b0.mean_peak_vs_ref_band == ("inside" if abs(b0.mean_peak_pa - gbp.phi1_pa) <= b0.ref_mean_peak_u_pa else "outside")
     gb, ga = (pd.read_csv(f["gci"]).query("probe == 'P1' and quantity == 'mean'").iloc[0] for f in series[::-1])
     assert _row(mb, sb[-1]).ref_mean_gci_pa == pytest.approx(gb.gci_fine_pa, rel=1e-12)
     assert _row(ma, sa[-1]).ref_mean_gci_pa == pytest.approx(ga.gci_fine_pa, rel=1e-12)

@@ -71,15 +71,15 @@ def test_table_errors_band_and_front_from_comparison_tables(tmp_path):
     assert p1.loc["of-coarse", "rmse_pa"] == pytest.approx(4.0, rel=1e-6)  # a constant offset's RMSE is the offset
     assert p1.loc["ref", "rmse_pa"] == 0 and p1.loc["ref", "mean_peak_error_pa"] == 0
     assert p1.loc["sph-fast", "device_kind"] == "GPU" and p1.loc["ref", "device_kind"] == "CPU"
-    assert p1.loc["of-coarse", "ref_mean_peak_gci_pa"] == 5.0
-    assert p1.loc["of-coarse", "mean_peak_within_ref_gci"] == True and p1.loc["sph-slow", "mean_peak_within_ref_gci"] == False  # noqa: E712
+    assert p1.loc["of-coarse", "ref_mean_peak_u_pa"] == 5.0
+    assert p1.loc["of-coarse", "mean_peak_within_ref_u"] == True and p1.loc["sph-slow", "mean_peak_within_ref_u"] == False  # noqa: E712
     # fronts: RMSE 4 at 60 s (of-coarse), sph-fast 20 s cheapest; sph-slow (200 s, worse than of-coarse) and
     # sph-bad are dominated; the reference takes no part
     front = p1[p1.pareto_rmse_pa].index
     assert set(front) == {"sph-fast", "of-coarse"}
     assert set(p1[p1.pareto_mean_peak_abs_error_pa].index) == {"sph-fast", "of-coarse"}
     # without a GCI table: the comparison table's band column (NaN here: compare had none)
-    assert speed_error.table([df])["ref_mean_peak_gci_pa"].isna().all()
+    assert speed_error.table([df])["ref_mean_peak_u_pa"].isna().all()
 
 
 def test_table_refuses_tables_it_cannot_use(tmp_path):
