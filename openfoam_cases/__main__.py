@@ -39,6 +39,9 @@ def _parser() -> argparse.ArgumentParser:
                             "a cap also hides a real divergence, TIMINGS.md Run K)")
         p.add_argument("--settle-s", type=float, default=None, help="override the scene's settle time (s) before the motion")
         p.add_argument("--ramp-s", type=float, default=None, help="override the scene's amplitude ramp (s)")
+        p.add_argument("--motion-dt", type=float, default=None,
+                       help="sampling step (s) of the motion table (tabulated6DoFMotion; default: CaseSettings.motion_dt_s). "
+                            "Runs that differ only in it are an ensemble of the reference's sensitivity to its input")
         p.add_argument("--quiet", action="store_true", help="no progress on stderr")
         if name == "run":
             p.add_argument("--out", required=True, help="probe NetCDF (sloshing.probes contract)")
@@ -65,6 +68,8 @@ def main(argv: list[str] | None = None) -> int:
         extra["length_scale"] = args.length_scale
     if args.mesh_layout is not None:
         extra["mesh_layout"] = args.mesh_layout
+    if args.motion_dt is not None:
+        extra["motion_dt_s"] = args.motion_dt
     if args.velocity_limit is not None:
         extra["velocity_limit_m_s"] = None if args.velocity_limit == 0 else args.velocity_limit
     try:

@@ -501,6 +501,44 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
     return tab.reindex(columns=[*head, *cols])
 
 
+def regrade_gci(table: pd.DataFrame, *, formal_order: float = 2.0) -> pd.DataFrame:
+    """A GCI table (:func:`mesh_convergence_gci`'s columns) graded again by today's ``sloshing.gci`` from its
+    own grid sizes and values (h1..h3, phi1..phi3), without the probe files: for a table kept as a record
+    when the grading changes (e.g. the oscillatory band). Rows without three values (too few grids or
+    cycles) are kept as they are. Raises ``ValueError`` (one line) on a table without those columns."""
+    from sloshing import gci
+
+    need = ["probe", "quantity", "h1_m", "h2_m", "h3_m", "phi1_pa", "phi2_pa", "phi3_pa", "status", "message"]
+    missing = [c for c in need if c not in table.columns]
+    if missing:
+        raise ValueError(f"regrade: the GCI table lacks column(s) {', '.join(missing)}")
+    out = table.copy()
+    for c in ("p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "band_lo_pa", "band_hi_pa", "gci_conservative_pa"):
+        out[c] = pd.to_numeric(out[c], errors="coerce") if c in out else np.nan
+    out["u_method"] = out["u_method"].astype(object) if "u_method" in out else ""
+    out["message"] = out["message"].astype(object)
+    out["status"] = out["status"].astype(object)
+    for i, r in out.iterrows():
+        h = [r["h1_m"], r["h2_m"], r["h3_m"]]
+        phi = [r["phi1_pa"], r["phi2_pa"], r["phi3_pa"]]
+        if not all(np.isfinite(float(x)) for x in (*h, *phi)):
+            continue
+        g = gci.gci(h, phi, formal_order=formal_order)
+        suffix = str(r["message"])[str(r["message"]).rfind(" (three finest of"):] if "(three finest of" in str(r["message"]) else ""
+        u = np.nan if g.u_abs is None else g.u_abs
+        out.loc[i, ["status", "p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "u_method", "gci_conservative_pa",
+                    "message"]] = [g.status, g.p, g.phi_ext, g.gci_fine_abs, g.gci_fine, u, g.u_method,
+                                   g.gci_conservative_abs, g.message + suffix]
+        out.loc[i, ["band_lo_pa", "band_hi_pa"]] = [g.phi[0] - u, g.phi[0] + u]
+    out = out.astype({c: float for c in ("p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "band_lo_pa",
+                                         "band_hi_pa", "gci_conservative_pa")})
+    cols = [c for c in table.columns]
+    for c in ("u_pa", "u_method"):
+        if c not in cols:
+            cols.insert(cols.index("band_lo_pa") if "band_lo_pa" in cols else len(cols), c)
+    return out.reindex(columns=cols)
+
+
 def reference_bands(table: pd.DataFrame, gci_table: pd.DataFrame | None, no_band: str | None) -> pd.DataFrame:
     """The comparison table with the reference's numerical error bar and each row's verdict against it.
 

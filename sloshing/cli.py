@@ -170,6 +170,47 @@ def stability(probe_files: list[str], out: str | None) -> None:
         print(table.to_string(index=False))
 
 
+def ensemble(files: list[str], names: list[str] | None, t_start: float, t_end: float, period: float | None,
+             out: str | None) -> None:
+    """sloshing.ensemble.table of the probe files, to ``out`` (CSV) or printed."""
+    from pathlib import Path
+
+    from sloshing import ensemble as ens
+    from sloshing import metrics, outputs, probes
+
+    if out:
+        outputs.check_target(out)
+    period = metrics.check_period(period)
+    dss = [probes.open(f) for f in files]
+    if period is None and dss and dss[0].attrs.get("motion_frequency_hz", 0) > 0:
+        period = 1.0 / float(dss[0].attrs["motion_frequency_hz"])
+    tab = ens.table(dss, names or [Path(f).stem for f in files], t_start, t_end, period)
+    if out:
+        with outputs.replacing(out) as tmp:
+            tab.to_csv(tmp, index=False)
+        print(f"wrote {out}")
+    stats = tab[tab["quantity"] != "rmse_to_first"]
+    print(stats[["probe", "quantity", "n_members", "values_pa", "mean_pa", "std_pa", "half_range_pa", "rel_std"]]
+          .to_string(index=False))
+
+
+def regrade(table: str, out: str) -> None:
+    """``table`` graded again (sloshing.campaign.regrade_gci) into ``out``; one line per row that changed."""
+    import pandas as pd
+
+    from sloshing import campaign, outputs
+
+    outputs.check_target(out)
+    old = pd.read_csv(table)
+    new = campaign.regrade_gci(old)
+    with outputs.replacing(out) as tmp:
+        new.to_csv(tmp, index=False)
+    for (_, a), (_, b) in zip(old.iterrows(), new.iterrows()):
+        if str(a["message"]) != str(b["message"]):
+            print(f"{b['probe']} {b['quantity']}: {b['message']}")
+    print(f"wrote {out}: {len(new)} row(s)")
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m sloshing", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -206,6 +247,18 @@ def main(argv: list[str] | None = None) -> int:
                                          "probe files (rule stability's, for a subset of a campaign)")
     b.add_argument("probes", nargs="+", help="probe files (results/<campaign>/<solver>/<run>/probes.nc)")
     b.add_argument("--out", default=None, help="table (CSV); default: printed")
+    n = sub.add_parser("ensemble", help="the scatter of one case over runs that differ in nothing physical "
+                                        "(sloshing.ensemble): mean, standard deviation, half-range per gauge")
+    n.add_argument("files", nargs="+", help="probe files of one case (two or more)")
+    n.add_argument("--names", nargs="+", default=None, help="member names (default: the file names)")
+    n.add_argument("--t-start", type=float, required=True)
+    n.add_argument("--t-end", type=float, required=True)
+    n.add_argument("--period", type=float, default=None, help="excitation period (s); default: the scene's")
+    n.add_argument("--out", default=None, help="table (CSV; written whole or not at all); default: printed")
+    r = sub.add_parser("gci", help="grade a GCI table (rule mesh_convergence's gci.csv) again with today's "
+                                   "sloshing.gci, from its own grid sizes and values")
+    r.add_argument("table", help="GCI table (CSV)")
+    r.add_argument("--out", required=True, help="the regraded table (CSV; written whole or not at all)")
     args = p.parse_args(argv)
 
     with one_line_errors():
@@ -226,6 +279,10 @@ def main(argv: list[str] | None = None) -> int:
             plot(args.files, args.out, args.names, args.reference, args.window, args.xlim, args.probes)
         elif args.cmd == "stability":
             stability(args.probes, args.out)
+        elif args.cmd == "ensemble":
+            ensemble(args.files, args.names, args.t_start, args.t_end, args.period, args.out)
+        elif args.cmd == "gci":
+            regrade(args.table, args.out)
         elif args.cmd == "speed-error":
             speed_error_figure(args.metrics, args.out, args.table)
         elif args.cmd == "metrics":

@@ -174,7 +174,7 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
                     a.set_minor_formatter(mticker.NullFormatter())
             if np.isfinite(band) and band > 0:
                 lo = ax.get_ylim()[0] if positive else 0.0
-                ax.axhspan(min(lo, band), band, color="0.85", zorder=0, label="reference GCI$_{fine}$")
+                ax.axhspan(min(lo, band), band, color="0.85", zorder=0, label="reference U (GCI$_{fine}$ or half-range)")
                 ax.axhline(band, color="0.5", lw=0.8)
             ax.set_title(f"{comp}: {gauge}", fontsize=9)
             ax.set_xlabel("wall time (s)", fontsize=8)
@@ -191,7 +191,7 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
                Line2D([], [], marker="o", ls="", color="C0", label="interFoam, CPU"),
                Line2D([], [], marker="o", ls="", mfc="none", mec="k", ms=10, label="Pareto front"),
                Line2D([], [], ls=":", color="0.4", label="reference's wall time"),
-               Patch(color="0.85", label="reference's mesh uncertainty (GCI_fine, mean peak)")]
+               Patch(color="0.85", label="reference's mesh uncertainty (U: GCI_fine or the oscillation half-range, mean peak)")]
     fig.legend(handles=handles, loc="lower center", ncol=6, fontsize=7, bbox_to_anchor=(0.5, -0.01))
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     return _save(fig, path)
@@ -270,7 +270,7 @@ def mesh_convergence(table: pd.DataFrame, path: str | Path, gci: pd.DataFrame | 
     axes[0, 0].legend(fontsize=7, loc="best")
     w = (f"; window {gci['window_start_s'].iloc[0]:g}-{gci['window_end_s'].iloc[0]:g} s"
          if "window_start_s" in gci.columns else "")
-    fig.suptitle("interFoam mesh convergence: bar and band = finest mesh ± GCI_fine (Celik et al. 2008, Fs = 1.25)"
+    fig.suptitle("interFoam mesh convergence: bar and band = finest mesh ± GCI_fine (Celik et al. 2008, Fs = 1.25), hatched: ± half the range (oscillatory, Stern et al. 2001)"
                  f"{w}", fontsize=9)
     fig.tight_layout()
     return _save(fig, path)

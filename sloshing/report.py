@@ -328,7 +328,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
             shown.add(sname)
             parts += [f"<h3>The reference's error bar: mesh series <code>{html.escape(sname)}</code></h3>",
                       '<p class="note">Mean and mean peak against grid size per gauge: the series\' meshes, the '
-                      "reference (finest) ± GCI_fine as bar and band, the Richardson value at h = 0, and this "
+                      "reference (finest) ± GCI_fine as bar and band (hatched: ± half the range where the series oscillates), "
+                      "the Richardson value at h = 0, and this "
                       "comparison's other candidates as stars at their own resolution.</p>",
                       _img(by_series[sname]["figure"])]
 
@@ -338,8 +339,9 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
         parts += ["<h2>Speed against error</h2>",
                   '<p class="note">Each run\'s wall time (on its own device: GPU or CPU, column <code>device</code>) against '
                   "its error to the comparison's reference, at P1 and P2: RMSE, mean-peak error and, where the comparison "
-                  "carries it, the RMSE once the impacts' lag is removed. The reference's mesh uncertainty (GCI of its "
-                  "mean peak) is the grey band on the mean-peak panels (an RMSE has no GCI); runs on the Pareto front "
+                  "carries it, the RMSE once the impacts' lag is removed. The reference's mesh uncertainty U of its "
+                  "mean peak (GCI_fine, or half the range of an oscillatory series) is the grey band on the mean-peak "
+                  "panels (an RMSE has none); runs on the Pareto front "
                   "(none both faster and more accurate) are ringed and joined; the dotted line is the reference's own wall "
                   "time. The table has the numbers and the front flags (sloshing/speed_error.py).</p>",
                   _img(speed_png), _table(pd.read_csv(speed_csv))]

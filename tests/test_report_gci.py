@@ -291,3 +291,26 @@ def test_each_reference_gets_the_gci_of_its_own_series(tmp_path):
         assert f"Mesh series <code>{sname}</code>" in html
     assert html.index("mesh series <code>sa</code>") < html.index("Comparison: B-sway") < html.index("mesh series <code>sb</code>")
     assert html.count("data:image/png;base64") == 2 * 3 + 1  # per comparison section, overlay, bar; speed
+
+
+def test_regrade_gives_a_kept_table_the_grading_of_today(tmp_path):
+    """A GCI table written before the oscillatory band existed (no u_pa / u_method, empty band) graded again from
+    its own h and phi (sloshing.campaign.regrade_gci, `python -m sloshing gci`) equals today's table of the same
+    runs: the oscillatory rows gain U = (max - min)/2, the GCI rows keep GCI_fine."""
+    from sloshing import cli
+
+    amps = [95.0, 110.0, 100.0]
+    offs = [5 + 1e5 * h ** 2 for h in HS]
+    camp, comp, paths, series = _campaign(tmp_path, amps, offs, [])
+    _, g, _ = _analyse(tmp_path, camp, comp, paths, series)
+    old = g.drop(columns=["u_pa", "u_method"])
+    osc = old.status == "oscillatory"
+    old.loc[osc, ["band_lo_pa", "band_hi_pa"]] = np.nan
+    old.loc[osc, "message"] = old.loc[osc, "message"].str.replace(r"; oscillation bound.*", "", regex=True)
+    old.to_csv(tmp_path / "old.csv", index=False)
+    assert cli.main(["gci", str(tmp_path / "old.csv"), "--out", str(tmp_path / "new.csv")]) == 0
+    new = pd.read_csv(tmp_path / "new.csv")
+    assert list(new.columns) == list(g.columns)
+    pd.testing.assert_frame_equal(new, g, check_dtype=False, rtol=1e-12)
+    with pytest.raises(ValueError, match="lacks column"):
+        campaign.regrade_gci(old.drop(columns=["phi2_pa"]))
