@@ -337,6 +337,49 @@ def check_mesh_series(name: str, camp: dict) -> dict[str, list[str]]:
     return mesh_series(camp)
 
 
+ENSEMBLE_SAME = ("solver", "scene", "dim", "resolution_m", "end_time_s", "settle_s")
+
+
+def check_ensembles(name: str, camp: dict) -> dict[str, dict]:
+    """The campaign's ``ensembles`` ({name: {runs, window_s}}: runs of one case that differ in nothing physical,
+    ``sloshing.ensemble``), checked: two or more distinct runs of the campaign each, which share solver, scene,
+    dim, resolution and end/settle times (their options may differ: that is the perturbation), and a window of
+    positive length. Returns them ({} when none). ``ValueError`` in one line."""
+    ens = camp.get("ensembles") or {}
+    for en, e in ens.items():
+        where = f"config: campaign {name}: ensembles {en}"
+        runs = list(e["runs"])
+        if len(runs) < 2:
+            raise ValueError(f"{where}: {len(runs)} run(s), an ensemble needs two or more")
+        if len(set(runs)) != len(runs):
+            raise ValueError(f"{where} names a run twice ({', '.join(runs)})")
+        for r in runs:
+            if r not in camp["runs"]:
+                raise ValueError(f"{where} names unknown run {r!r}")
+        first = camp["runs"][runs[0]]
+        for r in runs[1:]:
+            for k in ENSEMBLE_SAME:
+                if camp["runs"][r].get(k) != first.get(k):
+                    raise ValueError(f"{where}: runs {runs[0]} and {r} differ in {k} ({first.get(k)!r} vs "
+                                     f"{camp['runs'][r].get(k)!r}); an ensemble is one case")
+        t0, t1 = (float(v) for v in e["window_s"])
+        if not t1 > t0:
+            raise ValueError(f"{where}: window [{t0:g}, {t1:g}] s is empty")
+    return {en: {"runs": list(e["runs"]), "window_s": list(e["window_s"])} for en, e in ens.items()}
+
+
+def ensemble_table(paths: list[str], names: list[str], window_s) -> pd.DataFrame:
+    """``sloshing.ensemble.table`` of one configured ensemble's probe files over its window, with the scene's
+    excitation period and the paper's nine cycles (fewer where the window is shorter)."""
+    from sloshing import ensemble
+
+    dss = [probes.open(p) for p in paths]
+    period = _period(dss[0])
+    t0, t1 = (float(v) for v in window_s)
+    n_cyc = _n_cycles(period, t0, t1)
+    return ensemble.table(dss, names, t0, t1, period if n_cyc >= 1 else None, n_cycles=max(n_cyc, 1))
+
+
 def mesh_series_link(camp: dict, series: str | None = None) -> dict | None:
     """One mesh series of the campaign and the comparison it serves.
 

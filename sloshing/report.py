@@ -246,6 +246,25 @@ def band_statements(m: pd.DataFrame) -> str:
     return "".join(parts)
 
 
+def ensemble_section(name: str, t: pd.DataFrame) -> str:
+    """HTML: one ensemble's scatter (sloshing.ensemble): per gauge the members' mean and mean peak, their mean,
+    standard deviation and half-range, and each member's RMSE against the first."""
+    stats = t[t["quantity"] != "rmse_to_first"]
+    r0 = t.iloc[0]
+    members = str(stats["members"].iloc[0]) if len(stats) else ""
+    view = stats[["probe", "quantity", "values_pa", "mean_pa", "std_pa", "half_range_pa", "rel_std"]].rename(
+        columns={"values_pa": "members' values (Pa)", "mean_pa": "mean (Pa)", "std_pa": "std (Pa)",
+                 "half_range_pa": "half-range (Pa)", "rel_std": "std / |mean|"})
+    rm = t[t["quantity"] == "rmse_to_first"].pivot(index="members", columns="probe", values="mean_pa")
+    rm = rm.reindex([m for m in members.split() if m in rm.index]).reset_index().rename(columns={"members": "run"})
+    return (f"<h2>Ensemble <code>{html.escape(name)}</code>: one case run again with nothing physical changed</h2>"
+            f'<p class="note">Runs {", ".join(f"<code>{html.escape(m)}</code>" for m in members.split())} of scene '
+            f"<code>{html.escape(str(r0['scene']))}</code> over {_fmt(r0['window_start_s'])}–{_fmt(r0['window_end_s'])} s "
+            "(sloshing/ensemble.py): the scatter a mesh series cannot see. With n members the standard deviation is "
+            "itself uncertain by about 1/sqrt(2(n − 1)).</p>" + _table(view, left=("probe", "quantity", "members' values (Pa)"))
+            + "<p>RMSE of each run's pressure history against the first (Pa):</p>" + _table(rm))
+
+
 def openfoam_cost_section(t: pd.DataFrame) -> str:
     """HTML: interFoam wall time per simulated second against MPI ranks (``benchmarks/openfoam_ranks.py`` files,
     :func:`sloshing.throughput.load_openfoam_cost`); empty when no such file is committed."""
@@ -266,7 +285,7 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
           speed_csv: str | None, speed_png: str | None, convergence: list[dict], probe_paths: list[str], out: str | Path,
           throughput_csv: str | None = None, throughput_png: str | None = None, openfoam_cost_csv: str | None = None,
           stability_csv: str | None = None, factors: list[dict] | None = None,
-          surfaces: dict[str, str] | None = None) -> Path:
+          surfaces: dict[str, str] | None = None, ensembles: dict[str, str] | None = None) -> Path:
     """The campaign's page. ``convergence``: one dict per mesh series, ``name``, ``table`` (per-mesh
     CSV), ``gci`` (GCI CSV), ``figure`` (PNG); each comparison whose reference a series serves
     (:func:`sloshing.campaign.band_series`) shows that series' figure: the reference ± GCI_fine with
@@ -275,7 +294,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
     table says so. ``speed_csv`` None: no speed-vs-error section (a campaign without comparisons).
     ``factors``: per comparison with a base run, ``comparison``, ``table`` (CSV of
     :func:`sloshing.factors.table`) and ``figure``, shown in that comparison's section.
-    ``surfaces``: comparison name -> free-surface figure (:func:`sloshing.plots.free_surface_snapshots`)."""
+    ``surfaces``: comparison name -> free-surface figure (:func:`sloshing.plots.free_surface_snapshots`).
+    ``ensembles``: ensemble name -> its table (CSV of :func:`sloshing.campaign.ensemble_table`)."""
     from sloshing.campaign import band_series
 
     outputs.check_target(out)  # before reading anything
@@ -333,6 +353,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                       "comparison's other candidates as stars at their own resolution.</p>",
                       _img(by_series[sname]["figure"])]
 
+    for en, csv in (ensembles or {}).items():
+        parts += [ensemble_section(en, pd.read_csv(csv))]
     if stability_csv:
         parts += [stability_section(pd.read_csv(stability_csv))]
     if speed_csv:

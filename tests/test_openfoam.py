@@ -522,6 +522,26 @@ def test_velocity_limit_writes_fv_options_in_case_units_only_when_asked(tmp_path
     assert not (tmp_path / "d" / "constant" / "fvOptions").exists()
 
 
+def test_motion_dt_samples_the_motion_table(tmp_path):
+    """--motion-dt sets the tabulated6DoFMotion table's step (CaseSettings.motion_dt_s, default 2 ms): 4 ms gives
+    rows 4 ms apart over the whole run, and the same rotation as the default table where both have a row (the
+    table samples one motion series, sloshing.motion)."""
+    rows = {}
+    for dt in ("0.004", None):
+        d = tmp_path / f"c{dt}"
+        r = _cli("case", "p25-roll-1.04hz-8.66deg", "--cell-m", "0.01", "--case-dir", str(d),
+                 *(("--motion-dt", dt) if dt else ()))
+        assert r.returncode == 0, r.stderr
+        lines = (d / "constant" / "6DoF.dat").read_text().split("\n")
+        rows[dt] = {float(x.strip("(").split()[0]): x for x in lines if x.startswith("(") and len(x) > 1}
+    t4 = np.array(sorted(rows["0.004"]))
+    assert np.allclose(np.diff(t4), 0.004, atol=1e-9) and t4[-1] >= 35.0
+    t2 = np.array(sorted(rows[None]))
+    assert np.allclose(np.diff(t2[:100]), 0.002, atol=1e-9)
+    for t in (1.0, 10.004, 20.0):
+        assert rows["0.004"][t] == rows[None][t]
+
+
 @needs_of
 def test_velocity_limit_caps_every_cell_in_a_roll(tmp_path):
     """interFoam applies the cap (fvOptions.correct(U) after the momentum and pressure solves): a 0.3 s roll at 6 mm
@@ -681,6 +701,7 @@ _BAD_OPTIONS = [
     (["--length-scale", "0"], "length_scale"),
     (["--settle-s", "nan"], "--settle-s"),
     (["--ramp-s", "-1"], "--ramp-s"),
+    (["--motion-dt", "0"], "motion_dt_s"),
 ]
 
 

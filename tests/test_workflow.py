@@ -288,3 +288,57 @@ def test_mesh_series_per_reference_through_the_workflow(tmp_path):
     assert gb == pytest.approx(3 * ga, rel=1e-3)
     html = (tmp_path / "reports" / "x.html").read_text()
     assert "mesh series <code>a</code>" in html and "mesh series <code>b</code>" in html
+
+
+@pytest.mark.parametrize("ens, message", [
+    ("{e: {runs: [a], window_s: [0.5, 1.0]}}", "ensembles e: 1 run(s), an ensemble needs two or more"),
+    ("{e: {runs: [a, a], window_s: [0.5, 1.0]}}", "ensembles e names a run twice"),
+    ("{e: {runs: [b, zz], window_s: [0.5, 1.0]}}", "ensembles e names unknown run 'zz'"),
+    ("{e: {runs: [a, b], window_s: [0.5, 1.0]}}", "runs a and b differ in resolution_m"),
+    ("{e: {runs: [c, e], window_s: [0.5, 1.0]}}", "runs c and e differ in scene"),
+    ("{e: {runs: [c, d], window_s: [1.0, 0.5]}}", "ensembles e: window [1, 0.5] s is empty"),
+])
+def test_bad_ensembles_are_refused_at_parse_time(tmp_path, ens, message):
+    cfg = tmp_path / "ens.yaml"
+    cfg.write_text("campaign: x\ncampaigns:\n  x:\n    description: d\n    runs:\n" + _SERIES_RUNS
+                   + "    comparisons: []\n" + f"    ensembles: {ens}\n")
+    r = _smk("-n", "--configfile", str(cfg), "-d", str(tmp_path))
+    assert r.returncode != 0
+    assert message in r.stdout + r.stderr, (r.stdout + r.stderr)[-2000:]
+
+
+def test_ensemble_through_the_workflow(tmp_path):
+    """Three runs of one case whose options differ (the motion table's sampling) on synthetic probe files (the solver
+    rules are not allowed to run): rule ensemble writes their scatter and the report shows it. P1 mean peak =
+    amplitude + 5 Pa (amplitudes 100, 104, 96): mean 105, std 4, half-range 4 Pa."""
+    import numpy as np
+
+    from sloshing import probes, scene
+
+    s = scene.load("p25-sway-1.08hz-6.52mm")
+    lines = []
+    for k, (amp, dt) in enumerate(((100.0, 0.001), (104.0, 0.0005), (96.0, 0.002))):
+        name = f"of-m{k}"
+        out = tmp_path / "results" / "x" / "openfoam" / name / "probes.nc"
+        out.parent.mkdir(parents=True)
+        t = np.arange(0.0, 12.0 + 1e-9, 1e-3)
+        p = amp * np.sin(2 * np.pi * 1.08 * t)[:, None] * np.array([1.0, 0.5, 0.1])[None, :]
+        probes.write(probes.make_dataset(t, p + 5.0, s, solver="openfoam", solver_version="0", dim=2, phases=2,
+                                         resolution_m=0.004, n_elements=2250, n_steps=10, wall_time_s=1.0,
+                                         device="cpu"), out)
+        lines.append(f"      {name}: {{solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, "
+                     f"end_time_s: 12.0, options: {{motion_dt_s: {dt}}}}}\n")
+    cfg = tmp_path / "ens.yaml"
+    cfg.write_text("campaign: x\ncampaigns:\n  x:\n    description: an ensemble\n    runs:\n" + "".join(lines)
+                   + "    comparisons:\n      - {name: c, reference: of-m0, candidates: [of-m1, of-m2], window_s: [2.0, 11.0]}\n"
+                   + "    ensembles:\n      e: {runs: [of-m0, of-m1, of-m2], window_s: [2.0, 11.0]}\n")
+    r = _smk("-c1", "--configfile", str(cfg), "-d", str(tmp_path), "--allowed-rules", "prepare_run", "compare",
+             "plot_comparison", "speed_vs_error", "throughput", "ensemble", "report")
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    tab = pd.read_csv(tmp_path / "results" / "x" / "ensemble" / "e.csv")
+    p1 = tab[(tab.probe == "P1") & (tab.quantity == "mean_peak")].iloc[0]
+    assert p1.n_members == 3 and p1.members == "of-m0 of-m1 of-m2"
+    assert p1.mean_pa == pytest.approx(105.0, rel=1e-3) and p1.std_pa == pytest.approx(4.0, rel=2e-2)
+    assert p1.half_range_pa == pytest.approx(4.0, rel=2e-2)
+    html = (tmp_path / "reports" / "x.html").read_text()
+    assert "Ensemble <code>e</code>" in html and "of-m1" in html

@@ -70,6 +70,11 @@ campaigns:
       p25-roll-of-6mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.006, options: {velocity_limit_m_s: 10.0}}
       p25-roll-of-4mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0}}
       p25-roll-of-3mm:   {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.003, options: {velocity_limit_m_s: 10.0}}
+      # the p25 roll at 4 mm again with the motion table sampled at 0.5, 2 and 4 ms (p25-roll-of-4mm: the campaign's
+      # 1 ms series): ensemble p25-roll-4mm, the scatter that the oscillatory 6/4/3 mm series cannot resolve
+      p25-roll-of-4mm-m0.5: {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0, motion_dt_s: 0.0005}}
+      p25-roll-of-4mm-m2: {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0, motion_dt_s: 0.002}}
+      p25-roll-of-4mm-m4: {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0, motion_dt_s: 0.004}}
       p50-roll-of-6mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.006, options: {velocity_limit_m_s: 10.0}}
       p50-roll-of-4mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.004, options: {velocity_limit_m_s: 10.0}}
       p50-roll-of-3mm:   {solver: openfoam, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.003, options: {velocity_limit_m_s: 10.0}}
@@ -124,6 +129,9 @@ campaigns:
          candidates: [p50-sway-of-6mm, p50-sway-of-4mm, p50-sway-of-2mm, p50-sway-sph2d-0.8mm, p50-sway-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-mokos]}
       - {name: p50-roll, reference: p50-roll-of-3mm, window_s: [15.0, 35.0],
          candidates: [p50-roll-of-6mm, p50-roll-of-4mm, p50-roll-of-2mm, p50-roll-sph2d-0.8mm, p50-roll-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-mokos]}
+    # runs of one case that differ in nothing physical (sloshing.ensemble; docs/results/reference/rolls)
+    ensembles:
+      p25-roll-4mm: {runs: [p25-roll-of-4mm, p25-roll-of-4mm-m0.5, p25-roll-of-4mm-m2, p25-roll-of-4mm-m4], window_s: [15.0, 35.0]}
     # one series per reference, its finest run the reference: 6/4/3 mm (r = 1.5, 1.33)
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]

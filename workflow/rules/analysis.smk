@@ -182,3 +182,22 @@ rule stability_check:
         "../envs/sloshing.yaml"
     script:
         "../scripts/stability_check.py"
+
+
+# The scatter of one case over runs that differ in nothing physical (sloshing.ensemble): the part of a reference's
+# uncertainty that a mesh series cannot see (issue #13 item 3; docs/results/reference/rolls).
+rule ensemble:
+    input:
+        probes=ensemble_probes,
+    output:
+        table="results/{campaign}/ensemble/{ensemble}.csv",
+    params:
+        runs=lambda wc: CAMPAIGNS[wc.campaign]["ensembles"][wc.ensemble]["runs"],
+        window_s=lambda wc: CAMPAIGNS[wc.campaign]["ensembles"][wc.ensemble]["window_s"],
+    log:
+        "results/{campaign}/logs/ensemble/{ensemble}.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/ensemble.py"

@@ -29,9 +29,11 @@ wildcard_constraints:
     solver="openfoam|sph",
     comparison="[A-Za-z0-9_.-]+",
     series="[A-Za-z0-9_.-]+",
+    ensemble="[A-Za-z0-9_.-]+",
 
 
-from sloshing.campaign import check_mesh_series, check_sph_batches, mesh_series, mesh_series_files, sph_batch_of
+from sloshing.campaign import check_ensembles, check_mesh_series, check_sph_batches, mesh_series, mesh_series_files
+from sloshing.campaign import sph_batch_of
 from sloshing.campaign import snapshot_instants
 from sloshing.factors import check_base
 
@@ -45,6 +47,7 @@ def _check_campaigns():
             check_base(cname, comp)
         check_mesh_series(cname, camp)
         check_sph_batches(cname, camp)
+        check_ensembles(cname, camp)
 
 
 _check_campaigns()
@@ -122,6 +125,15 @@ def mesh_convergence_targets(campaign):
     return [f["table"] for f in files] + [f["figure"] for f in files]
 
 
+def ensemble_names(campaign):
+    return list(CAMPAIGNS[campaign].get("ensembles") or {})
+
+
+def ensemble_probes(wildcards):
+    runs = CAMPAIGNS[wildcards.campaign]["ensembles"][wildcards.ensemble]["runs"]
+    return [f"{run_dir(wildcards.campaign, r)}/probes.nc" for r in runs]
+
+
 def report_inputs(wildcards):
     c = wildcards.campaign
     names = comparison_names(c)
@@ -143,6 +155,7 @@ def report_inputs(wildcards):
         "factors": [f"results/{c}/factors/{n}.csv" for n in factor_comparisons(c)],
         "factors_png": [f"results/{c}/figures/{n}-factors.png" for n in factor_comparisons(c)],
         "surface_png": [f"results/{c}/figures/{n}-surface.png" for n in surface_comparisons(c)],
+        "ensembles": [f"results/{c}/ensemble/{n}.csv" for n in ensemble_names(c)],
     }
     if not names:  # no comparison: no speed-vs-error table (e.g. the hard campaign: a stability table)
         del d["speed"], d["speed_png"]

@@ -48,6 +48,17 @@ definitions:
             minProperties: 1
             propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
             additionalProperties: {$ref: "#/definitions/series"}
+      ensembles:
+        type: object
+        description: "runs of one case that differ in nothing physical (e.g. the motion table's sampling, openfoam option motion_dt_s): {name: {runs, window_s}}; the report shows their scatter beside the mesh series' band (sloshing.ensemble; checked in common.smk)"
+        propertyNames: {pattern: "^[A-Za-z0-9_.-]+$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [runs, window_s]
+          properties:
+            runs: {type: array, items: {type: string}}
+            window_s: {type: array, items: {type: number, minimum: 0}, minItems: 2, maxItems: 2}
       on_divergence:
         enum: [fail, record]
         default: fail

@@ -17,12 +17,14 @@ def main():
                for n, t, f in zip(p.factors, i.factors, i.factors_png, strict=True)]
     # and the free-surface figures in the order of params.surfaces (common.smk surface_comparisons)
     surfaces = dict(zip(p.surfaces, i.surface_png, strict=True))
+    # and the ensemble tables in the order of params.ensembles (common.smk ensemble_names)
+    ensembles = dict(zip(p.ensembles, i.ensembles, strict=True))
     report.build(p.name, p.campaign, list(i.metrics), list(i.figures), list(i.sections),
                  i.speed if "speed" in keys else None, i.speed_png if "speed_png" in keys else None,
                  series, list(i.probes), snakemake.output.html,  # noqa: F821
                  throughput_csv=i.throughput, throughput_png=i.throughput_png, openfoam_cost_csv=i.openfoam_cost,
                  stability_csv=stability[0] if stability else None, factors=factors,
-                 surfaces=surfaces)
+                 surfaces=surfaces, ensembles=ensembles)
 
 
 run_adapter(snakemake, main)  # noqa: F821

@@ -54,7 +54,9 @@ def main():
     case_dir = snakemake.params.case_dir  # noqa: F821
     threads = snakemake.threads  # noqa: F821
     s = scene.load(snakemake.input.scene)  # noqa: F821
-    ms = motion.read_csv(snakemake.input.motion)  # noqa: F821
+    # the campaign's motion series (rule prepare_run), unless the run asks for its own sampling of the scene's
+    # motion (option motion_dt_s: an ensemble member, sloshing.ensemble), which openfoam_cases then samples
+    ms = None if "motion_dt_s" in spec.get("options", {}) else motion.read_csv(snakemake.input.motion)  # noqa: F821
     with status.recording.for_run(
         out, run=snakemake.wildcards.run, solver="openfoam", spec=spec, scene=s,  # noqa: F821
         device=f"cpu: {threads} cores", is_divergence=_is_divergence,
