@@ -311,6 +311,25 @@ def mesh_series(camp: dict) -> dict[str, list[str]]:
     return {str(k): list(v) for k, v in mc.items()}
 
 
+def _check_run_group(camp: dict, runs: list[str], where: str, same: tuple, at_least: int, too_few: str,
+                     what_varies: str) -> None:
+    """A named group of the campaign's runs (a mesh series, an ensemble): at least ``at_least`` distinct known
+    runs that agree in every key of ``same``; ``ValueError`` in one line starting with ``where``."""
+    if len(runs) < at_least:
+        raise ValueError(f"{where}: {len(runs)} run(s), {too_few}")
+    if len(set(runs)) != len(runs):
+        raise ValueError(f"{where} names a run twice ({', '.join(runs)})")
+    for r in runs:
+        if r not in camp["runs"]:
+            raise ValueError(f"{where} names unknown run {r!r}")
+    first = camp["runs"][runs[0]]
+    for r in runs[1:]:
+        for k in same:
+            if camp["runs"][r].get(k) != first.get(k):
+                raise ValueError(f"{where}: runs {runs[0]} and {r} differ in {k} ({first.get(k)!r} vs "
+                                 f"{camp['runs'][r].get(k)!r}); {what_varies}")
+
+
 def check_mesh_series(name: str, camp: dict) -> dict[str, list[str]]:
     """The campaign's mesh series, checked: at least three runs of the campaign each, which differ
     only in ``resolution_m`` (same solver, scene, dim, end/settle times and options: a grid
@@ -318,19 +337,7 @@ def check_mesh_series(name: str, camp: dict) -> dict[str, list[str]]:
     keys = ("solver", "scene", "dim", "end_time_s", "settle_s", "options")
     for sname, runs in mesh_series(camp).items():
         where = f"config: campaign {name}: mesh_convergence {sname}"
-        if len(runs) < 3:
-            raise ValueError(f"{where}: {len(runs)} run(s), a GCI needs three")
-        if len(set(runs)) != len(runs):
-            raise ValueError(f"{where} names a run twice ({', '.join(runs)})")
-        for r in runs:
-            if r not in camp["runs"]:
-                raise ValueError(f"{where} names unknown run {r!r}")
-        first = camp["runs"][runs[0]]
-        for r in runs[1:]:
-            for k in keys:
-                if camp["runs"][r].get(k) != first.get(k):
-                    raise ValueError(f"{where}: runs {runs[0]} and {r} differ in {k} ({first.get(k)!r} vs "
-                                     f"{camp['runs'][r].get(k)!r}); a mesh series varies resolution_m only")
+        _check_run_group(camp, runs, where, keys, 3, "a GCI needs three", "a mesh series varies resolution_m only")
         res = [float(camp["runs"][r]["resolution_m"]) for r in runs]
         if len(set(res)) != len(res):
             raise ValueError(f"{where}: two runs share a resolution_m ({', '.join(f'{x:g}' for x in res)} m)")
@@ -348,20 +355,8 @@ def check_ensembles(name: str, camp: dict) -> dict[str, dict]:
     ens = camp.get("ensembles") or {}
     for en, e in ens.items():
         where = f"config: campaign {name}: ensembles {en}"
-        runs = list(e["runs"])
-        if len(runs) < 2:
-            raise ValueError(f"{where}: {len(runs)} run(s), an ensemble needs two or more")
-        if len(set(runs)) != len(runs):
-            raise ValueError(f"{where} names a run twice ({', '.join(runs)})")
-        for r in runs:
-            if r not in camp["runs"]:
-                raise ValueError(f"{where} names unknown run {r!r}")
-        first = camp["runs"][runs[0]]
-        for r in runs[1:]:
-            for k in ENSEMBLE_SAME:
-                if camp["runs"][r].get(k) != first.get(k):
-                    raise ValueError(f"{where}: runs {runs[0]} and {r} differ in {k} ({first.get(k)!r} vs "
-                                     f"{camp['runs'][r].get(k)!r}); an ensemble is one case")
+        _check_run_group(camp, list(e["runs"]), where, ENSEMBLE_SAME, 2, "an ensemble needs two or more",
+                         "an ensemble is one case")
         t0, t1 = (float(v) for v in e["window_s"])
         if not t1 > t0:
             raise ValueError(f"{where}: window [{t0:g}, {t1:g}] s is empty")
