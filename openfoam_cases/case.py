@@ -632,6 +632,8 @@ def case_meta(cp: CasePlan) -> dict:
         "fill_depth_m": float(cp.scene.fill_depth_m),
         "height_m": float(cp.poly[:, 1].max()),
         "snapshots_s": list(cp.snapshots_s),
+        # the motion table's step as written (the given series' or settings.motion_dt_s): a run's input fingerprint
+        "motion_table_dt_s": float(np.median(np.diff(cp.motion.time_s))) if len(cp.motion.time_s) > 1 else 0.0,
     }
 
 

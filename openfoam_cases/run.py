@@ -465,6 +465,7 @@ def to_dataset(scene: Scene, case_dir: str | Path, info: dict, threads: int, *, 
         mesh_max_non_orthogonality_deg=cm.get("max_non_orthogonality_deg") or -1.0,
         mesh_max_skewness=cm.get("max_skewness") or -1.0,
         decomposition=meta.get("decomposition", "none (serial)"),
+        motion_table_dt_s=float(meta.get("motion_table_dt_s", -1.0)),
     )
     ds.attrs.update(oprobes.read_velocity_cap(case_dir, meta))
     if "level_offset_pa" in r:

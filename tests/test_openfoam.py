@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import json
 import math
 import os
 import re
@@ -533,6 +534,8 @@ def test_motion_dt_samples_the_motion_table(tmp_path):
                  *(("--motion-dt", dt) if dt else ()))
         assert r.returncode == 0, r.stderr
         lines = (d / "constant" / "6DoF.dat").read_text().split("\n")
+        meta = json.loads((d / "openfoam_cases.json").read_text())
+        assert meta["motion_table_dt_s"] == pytest.approx(float(dt or 0.002), rel=1e-9)  # the run's input fingerprint
         rows[dt] = {float(x.strip("(").split()[0]): x for x in lines if x.startswith("(") and len(x) > 1}
     t4 = np.array(sorted(rows["0.004"]))
     assert np.allclose(np.diff(t4), 0.004, atol=1e-9) and t4[-1] >= 35.0
@@ -565,6 +568,7 @@ def test_velocity_limit_caps_every_cell_in_a_roll(tmp_path):
     assert a["velocity_limit_m_s"] == 0.01 and a["velocity_cap_watched_steps"] == a["n_steps"]
     assert a["velocity_cap_step_share"] > 0.5
     assert a["velocity_cap_longest_hold_s"] + a["velocity_cap_longest_hold_start_s"] == pytest.approx(0.3, abs=1e-6)
+    assert attrs[None]["motion_table_dt_s"] == pytest.approx(0.002, rel=1e-9)  # the default table's step, recorded
 
 
 @needs_of
