@@ -25,6 +25,8 @@ import pandas as pd
 __all__ = ["table", "QUANTITIES"]
 
 QUANTITIES = ("mean", "mean_peak")
+# each member's cost and fingerprint, from its probe file (NaN where a solver does not write one)
+MEMBER_ATTRS = ("n_steps", "wall_time_s", "motion_table_dt_s", "velocity_cap_step_share")
 
 
 def table(datasets, names, t_start: float, t_end: float, period: float | None, *, n_cycles: int = 9) -> pd.DataFrame:
@@ -34,7 +36,8 @@ def table(datasets, names, t_start: float, t_end: float, period: float | None, *
     Returns one row per (probe, quantity) with columns ``n_members``, ``members`` (names, space
     separated), ``values_pa`` (space separated, members' order), ``mean_pa``, ``std_pa``,
     ``half_range_pa``, ``min_pa``, ``max_pa``, ``rel_std`` (std / |mean|), and one row per (probe,
-    member) with ``quantity = "rmse_to_first"`` and ``mean_pa`` = that RMSE (``std_pa`` empty).
+    member) with ``quantity = "rmse_to_first"``, ``mean_pa`` = that RMSE (``std_pa`` empty) and the
+    member's ``MEMBER_ATTRS`` (steps, wall time, motion-table step, share of steps at a velocity cap).
     Raises ``ValueError`` (one line) for fewer than two members, names that do not match, or runs
     of different cases.
     """
@@ -73,7 +76,7 @@ def table(datasets, names, t_start: float, t_end: float, period: float | None, *
         for n, d in zip(names, ds):
             r = float(metrics.rmse(d["pressure"].sel(probe=probe), ds[0]["pressure"].sel(probe=probe), t_start, t_end))
             rows.append({"probe": probe, "quantity": "rmse_to_first", "n_members": len(ds), "members": n,
-                         "values_pa": "", "mean_pa": r})
+                         "values_pa": "", "mean_pa": r, **{k: d.attrs.get(k, np.nan) for k in MEMBER_ATTRS}})
     out = pd.DataFrame(rows)
     out.insert(0, "window_end_s", float(t_end))
     out.insert(0, "window_start_s", float(t_start))

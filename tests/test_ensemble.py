@@ -41,6 +41,8 @@ def test_statistics_of_four_members(tmp_path):
     assert p1.loc["mean", "mean_pa"] == pytest.approx(5.0, abs=0.02) and p1.loc["mean", "std_pa"] < 2e-3
     r = tab[(tab.probe == "P1") & (tab.quantity == "rmse_to_first")].set_index("members")["mean_pa"]
     assert r["a"] == 0.0 and r["b"] == pytest.approx(4 / math.sqrt(2), rel=1e-3)
+    member = tab[(tab.probe == "P1") & (tab.quantity == "rmse_to_first")].iloc[1]
+    assert member.n_steps == 100 and member.wall_time_s == 10.0 and np.isnan(member.motion_table_dt_s)
     p2 = tab[(tab.probe == "P2") & (tab.quantity == "mean_peak")].iloc[0]
     assert p2.half_range_pa == pytest.approx(2.0, rel=2e-2)
 
