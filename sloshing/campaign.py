@@ -528,15 +528,20 @@ def mesh_convergence_gci(paths: list[str], names: list[str], window_s=None, comp
     tab["run1"], tab["run2"], tab["run3"] = names[:3]  # probe_table sorts by cell count; checked above to agree
     tab["r21"] = tab["h2_m"] / tab["h1_m"]
     tab["r32"] = tab["h3_m"] / tab["h2_m"]
-    u = pd.to_numeric(tab["u_pa"], errors="coerce")
-    tab["u_method"] = tab["u_method"].fillna("")
-    tab["band_lo_pa"] = np.where(u.notna(), tab["phi1_pa"] - u, np.nan)
-    tab["band_hi_pa"] = np.where(u.notna(), tab["phi1_pa"] + u, np.nan)
+    _set_band(tab)
     if len(dss) > 3:
         tab["message"] = tab["message"] + f" (three finest of {len(dss)} runs)"
     for k, v in head.items():
         tab[k] = v
     return tab.reindex(columns=[*head, *cols])
+
+
+def _set_band(tab: pd.DataFrame) -> None:
+    """A GCI table's band [phi1 - u, phi1 + u] (empty where there is no u) and ``u_method`` "" where none."""
+    u = pd.to_numeric(tab["u_pa"], errors="coerce")
+    tab["u_method"] = tab["u_method"].fillna("")
+    tab["band_lo_pa"] = np.where(u.notna(), tab["phi1_pa"] - u, np.nan)
+    tab["band_hi_pa"] = np.where(u.notna(), tab["phi1_pa"] + u, np.nan)
 
 
 def regrade_gci(table: pd.DataFrame, *, formal_order: float = 2.0) -> pd.DataFrame:
@@ -550,26 +555,23 @@ def regrade_gci(table: pd.DataFrame, *, formal_order: float = 2.0) -> pd.DataFra
     missing = [c for c in need if c not in table.columns]
     if missing:
         raise ValueError(f"regrade: the GCI table lacks column(s) {', '.join(missing)}")
-    out = table.copy()
-    for c in ("p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "band_lo_pa", "band_hi_pa", "gci_conservative_pa"):
-        out[c] = pd.to_numeric(out[c], errors="coerce") if c in out else np.nan
-    out["u_method"] = out["u_method"].astype(object) if "u_method" in out else ""
-    out["message"] = out["message"].astype(object)
-    out["status"] = out["status"].astype(object)
-    for i, r in out.iterrows():
+    rows = []
+    for _, r in table.iterrows():
+        row = r.to_dict()
         h = [r["h1_m"], r["h2_m"], r["h3_m"]]
         phi = [r["phi1_pa"], r["phi2_pa"], r["phi3_pa"]]
-        if not all(np.isfinite(float(x)) for x in (*h, *phi)):
-            continue
-        g = gci.gci(h, phi, formal_order=formal_order)
-        suffix = str(r["message"])[str(r["message"]).rfind(" (three finest of"):] if "(three finest of" in str(r["message"]) else ""
-        u = np.nan if g.u_abs is None else g.u_abs
-        out.loc[i, ["status", "p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "u_method", "gci_conservative_pa",
-                    "message"]] = [g.status, g.p, g.phi_ext, g.gci_fine_abs, g.gci_fine, u, g.u_method,
-                                   g.gci_conservative_abs, g.message + suffix]
-        out.loc[i, ["band_lo_pa", "band_hi_pa"]] = [g.phi[0] - u, g.phi[0] + u]
-    out = out.astype({c: float for c in ("p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "band_lo_pa",
-                                         "band_hi_pa", "gci_conservative_pa")})
+        if all(np.isfinite(float(x)) for x in (*h, *phi)):
+            msg = str(r["message"])
+            suffix = msg[msg.rfind(" (three finest of"):] if "(three finest of" in msg else ""
+            row.update(gci.gci(h, phi, formal_order=formal_order).table_row())
+            row["message"] += suffix
+        rows.append(row)
+    out = pd.DataFrame(rows)
+    if "u_pa" not in out:  # rows kept as they were, from a table written before u_pa existed
+        out["u_pa"], out["u_method"] = np.nan, ""
+    for c in ("p", "phi_ext_pa", "gci_fine_pa", "gci_fine_rel", "u_pa", "gci_conservative_pa"):
+        out[c] = pd.to_numeric(out[c], errors="coerce") if c in out else np.nan
+    _set_band(out)
     cols = [c for c in table.columns]
     for c in ("u_pa", "u_method"):
         if c not in cols:

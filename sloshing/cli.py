@@ -170,6 +170,13 @@ def stability(probe_files: list[str], out: str | None) -> None:
         print(table.to_string(index=False))
 
 
+def _period_or_scene(period: float | None, ds) -> float | None:
+    """``period`` (s) if given, else the excitation period of the probe file's scene (None without motion)."""
+    if period is None and ds.attrs.get("motion_frequency_hz", 0) > 0:
+        return 1.0 / float(ds.attrs["motion_frequency_hz"])
+    return period
+
+
 def ensemble(files: list[str], names: list[str] | None, t_start: float, t_end: float, period: float | None,
              out: str | None) -> None:
     """sloshing.ensemble.table of the probe files, to ``out`` (CSV) or printed."""
@@ -180,10 +187,9 @@ def ensemble(files: list[str], names: list[str] | None, t_start: float, t_end: f
 
     if out:
         outputs.check_target(out)
-    period = metrics.check_period(period)
+    period = metrics.check_period(period)  # before any file is read
     dss = [probes.open(f) for f in files]
-    if period is None and dss and dss[0].attrs.get("motion_frequency_hz", 0) > 0:
-        period = 1.0 / float(dss[0].attrs["motion_frequency_hz"])
+    period = _period_or_scene(period, dss[0])
     tab = ens.table(dss, names or [Path(f).stem for f in files], t_start, t_end, period)
     if out:
         with outputs.replacing(out) as tmp:
@@ -292,8 +298,7 @@ def main(argv: list[str] | None = None) -> int:
 
             period = metrics.check_period(args.period)  # before any file is read
             cand, ref = probes.open(args.candidate), probes.open(args.reference)
-            if period is None and ref.attrs.get("motion_frequency_hz", 0) > 0:
-                period = 1.0 / float(ref.attrs["motion_frequency_hz"])
+            period = _period_or_scene(period, ref)
             df = campaign.compare_pair(cand, ref, args.t_start, args.t_end, period, clip=args.clip,
                                        names=(args.candidate, args.reference))
             t0, t1 = float(df["t_start_s"].iloc[0]), float(df["t_end_s"].iloc[0])

@@ -54,17 +54,11 @@ def table(datasets, names, t_start: float, t_end: float, period: float | None, *
             raise ValueError(f"ensemble: the runs differ in {key} ({', '.join(sorted(vals))}): not one case")
     metrics.data_window({n: d["time"].values for n, d in zip(names, ds)}, t_start, t_end)
     probes = [str(p) for p in ds[0]["probe"].values]
-    per = {q: [] for q in QUANTITIES}
-    for d in ds:
-        m = metrics.mean_pressure(d["pressure"], t_start, t_end)
-        per["mean"].append({str(p): float(m.sel(probe=p)) for p in d["probe"].values})
-        if period is not None:
-            mp = metrics.mean_peak_pressure(d["pressure"], period, t_start, n_cycles)
-            per["mean_peak"].append({str(p): float(mp.sel(probe=p)) for p in d["probe"].values})
+    per = metrics.run_values(ds, t_start, t_end, period, n_cycles)
     rows = []
     for probe in probes:
         for q in QUANTITIES:
-            if not per[q]:
+            if q not in per:
                 continue
             v = np.array([x[probe] for x in per[q]], dtype=float)
             mean = float(v.mean())

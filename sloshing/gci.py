@@ -73,6 +73,14 @@ class GCIResult:
     def as_dict(self) -> dict:
         return asdict(self)
 
+    def table_row(self) -> dict:
+        """The columns of a GCI table row (:func:`probe_table`; units in the names, Pa for the quantity)."""
+        return {"h1_m": self.h[0], "h2_m": self.h[1], "h3_m": self.h[2], "phi1_pa": self.phi[0],
+                "phi2_pa": self.phi[1], "phi3_pa": self.phi[2], "status": self.status, "p": self.p,
+                "phi_ext_pa": self.phi_ext, "gci_fine_pa": self.gci_fine_abs, "gci_fine_rel": self.gci_fine,
+                "gci_conservative_pa": self.gci_conservative_abs, "u_pa": self.u_abs, "u_method": self.u_method,
+                "message": self.message}
+
 
 def apparent_order(r21: float, r32: float, eps21: float, eps32: float, *, tol: float = 1e-10,
                    max_iter: int = 200) -> float | None:
@@ -194,20 +202,10 @@ def probe_table(datasets, t_start: float, t_end: float, period: float | None = N
     else:
         raise ValueError(f"h_from must be 'n_elements' or 'resolution_m', got {h_from!r}")
     probes = [str(p) for p in ds[0]["probe"].values]
-    values: dict = {}
-    for i, d in enumerate(ds):
-        m = metrics.mean_pressure(d["pressure"], t_start, t_end)
-        values.setdefault("mean", []).append({str(p): float(m.sel(probe=p)) for p in d["probe"].values})
-        if period is not None:
-            mp = metrics.mean_peak_pressure(d["pressure"], period, t_start, n_cycles)
-            values.setdefault("mean_peak", []).append({str(p): float(mp.sel(probe=p)) for p in d["probe"].values})
+    values = metrics.run_values(ds, t_start, t_end, period, n_cycles)
     rows = []
     for probe in probes:
         for q, per_run in values.items():
             r = gci(hs, [v[probe] for v in per_run], formal_order=formal_order)
-            rows.append({"probe": probe, "quantity": q, "h1_m": r.h[0], "h2_m": r.h[1], "h3_m": r.h[2],
-                         "phi1_pa": r.phi[0], "phi2_pa": r.phi[1], "phi3_pa": r.phi[2], "status": r.status,
-                         "p": r.p, "phi_ext_pa": r.phi_ext, "gci_fine_pa": r.gci_fine_abs, "gci_fine_rel": r.gci_fine,
-                         "gci_conservative_pa": r.gci_conservative_abs, "u_pa": r.u_abs, "u_method": r.u_method,
-                         "message": r.message})
+            rows.append({"probe": probe, "quantity": q, **r.table_row()})
     return pd.DataFrame(rows)

@@ -81,6 +81,7 @@ __all__ = [
     "mean_pressure",
     "cycle_peaks",
     "mean_peak_pressure",
+    "run_values",
     "rmse",
     "dominant_frequency",
     "summary",
@@ -647,6 +648,22 @@ def mean_peak_pressure(p: xr.DataArray, period, t_start, n_cycles=9, *, dim="tim
     res = cycle_peaks(p, period, t_start, n_cycles, dim=dim).mean("cycle", skipna=False)
     res = res.drop_vars(["cycle", "cycle_start"], errors="ignore")
     return _finish(res, p, "mean peak pressure")
+
+
+def run_values(datasets, t_start, t_end, period, n_cycles=9) -> dict[str, list[dict[str, float]]]:
+    """The paper's two per-gauge quantities of each probe dataset (``sloshing.probes``), in Pa:
+    ``{"mean": [...], "mean_peak": [...]}``, one ``{probe: value}`` per dataset in their order.
+    ``mean``: :func:`mean_pressure` over ``[t_start, t_end]``; ``mean_peak``:
+    :func:`mean_peak_pressure` over ``n_cycles`` periods from ``t_start`` (left out when
+    ``period`` is None)."""
+    values: dict[str, list[dict[str, float]]] = {}
+    for d in datasets:
+        m = mean_pressure(d["pressure"], t_start, t_end)
+        values.setdefault("mean", []).append({str(p): float(m.sel(probe=p)) for p in d["probe"].values})
+        if period is not None:
+            mp = mean_peak_pressure(d["pressure"], period, t_start, n_cycles)
+            values.setdefault("mean_peak", []).append({str(p): float(mp.sel(probe=p)) for p in d["probe"].values})
+    return values
 
 
 def _align_non_time(candidate, reference, dim):

@@ -158,9 +158,14 @@ def _pm(value, gci) -> str:
 
 
 def _u(m, q: str):
-    """The reference's band half-width column for quantity ``q`` (``ref_<q>_u_pa``; a metrics file written
-    before it existed has GCI_fine only)."""
+    """The reference's band half-width for quantity ``q`` of a metrics table or one of its rows
+    (``ref_<q>_u_pa``; a metrics file written before it existed has GCI_fine only)."""
     return m[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in m else m[f"ref_{q}_gci_pa"]
+
+
+def _dev(r, q: str):
+    """A row's deviation from the reference in units of its band (``<q>_dev_over_ref_u``; older files: ``_gci``)."""
+    return r[f"{q}_dev_over_ref_u"] if f"{q}_dev_over_ref_u" in r else r[f"{q}_dev_over_ref_gci"]
 
 
 def _u_label(r, q: str) -> str:
@@ -208,7 +213,7 @@ def band_statements(m: pd.DataFrame) -> str:
     items = []
     for _, r in ref.iterrows():
         for q, col, label in BAND_QUANTITIES:
-            g = r[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in r.index else r[f"ref_{q}_gci_pa"]
+            g = _u(r, q)
             note = html.escape(str(r[f"ref_{q}_band_note"])) if isinstance(r[f"ref_{q}_band_note"], str) else ""
             if np.isfinite(g):
                 items.append(f"<li>{html.escape(r['probe'])} {label}: {_fmt(r[col])} ± {_fmt(g)} Pa ({_u_label(r, q)}), band "
@@ -229,11 +234,11 @@ def band_statements(m: pd.DataFrame) -> str:
     for _, r in cand.iterrows():
         cells = [f'<td class="l">{html.escape(str(r["run"]))}</td><td class="l">{html.escape(str(r["probe"]))}</td>']
         for q, col, _ in BAND_QUANTITIES:
-            v, g = str(r[f"{q}_vs_ref_band"]), (r[f"ref_{q}_u_pa"] if f"ref_{q}_u_pa" in r.index else r[f"ref_{q}_gci_pa"])
+            v, g = str(r[f"{q}_vs_ref_band"]), _u(r, q)
             ref_v = ref.loc[ref["probe"] == r["probe"], col]
             bar = _pm(ref_v.iloc[0], g) if np.isfinite(g) and len(ref_v) else "–"
             if v in ("inside", "outside"):
-                dev = r[f"{q}_dev_over_ref_u"] if f"{q}_dev_over_ref_u" in r.index else r[f"{q}_dev_over_ref_gci"]
+                dev = _dev(r, q)
                 verdict = (f'<span class="{"pass" if v == "inside" else "fail"}">{v}</span>'
                            + (f" ({dev:+.2f} U)" if np.isfinite(dev) else ""))
             else:
