@@ -65,11 +65,12 @@ def paper_run(path: str | None) -> dict | None:
 
 
 def batch(path: str | None) -> dict | None:
+    """The batch row under issue #15's key names: wall_s_serial (the runs one after the other), wall_s_batched."""
     if not path:
         return None
     b = json.loads(Path(path).read_text())
     return {"card": b["card"], "runs": b["runs"], "sim_s_each": b["sim_s_each"],
-            "one_after_the_other_s": b["one_after_the_other_s"], "batched_s": b["batched_s"], "speedup": b["speedup"],
+            "wall_s_serial": b["one_after_the_other_s"], "wall_s_batched": b["batched_s"], "speedup": b["speedup"],
             "identical_answers": sum(bool(r["identical"]) for r in b["rows"]), "source": Path(path).name}
 
 
