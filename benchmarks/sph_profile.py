@@ -24,6 +24,18 @@ import sph  # noqa: E402
 from overrides import parse_sets  # noqa: E402
 
 
+def device_memory(dev, n: int) -> dict:
+    """The CUDA memory pool's high-water mark over the process (bytes) and per particle (bytes); {} on the CPU or
+    where the device has no memory pool (warp.get_mempool_used_mem_high)."""
+    if not dev.is_cuda:
+        return {}
+    try:
+        high = int(wp.get_mempool_used_mem_high(dev))
+    except (RuntimeError, ValueError):
+        return {}
+    return {"device_memory_high_bytes": high, "device_bytes_per_particle": round(high / n, 1)}
+
+
 def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None, extra=None):
     extra = dict(extra or {})
     extra.update({k: v for k, v in (("skin_h", skin_h), ("rebuild", rebuild)) if v is not None})
@@ -37,7 +49,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
     done = s.steps_done() - before
     dev = s.device
     stage_us = s.profile(reps)         # the solver's public hook; the state moves a little, s is discarded after
-    return dict(scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes,
+    return dict(**device_memory(dev, s.n), scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes,
                 lane_sums=cfg.tuning.lane_sums, skin_h=s.skin_h,
                 nbr_layout="columns" if s.model.params.nbr_transposed else "rows", config_overrides=extra,
                 rebuild_every=s.rebuild_every, particles=s.n, fluid=s.n_fluid,
