@@ -6,12 +6,14 @@ batch_speed.py), and the file each came from is recorded beside it.
 
     python benchmarks/targets.py --throughput benchmarks/results/sph_gpu_h100.json \
         --paper-run benchmarks/results/paper_run_h100_dp0.8mm_probes.nc \
-        --batch benchmarks/results/batch_speed_h100.json --out benchmarks/results/targets.json
+        --batch benchmarks/results/batch_speed_h100.json --out benchmarks/results/targets.json \\
+        [--paper-3d benchmarks/results/sph_profile_3d_dp0.8mm_h200.json]
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -74,14 +76,47 @@ def batch(path: str | None) -> dict | None:
             "identical_answers": sum(bool(r["identical"]) for r in b["rows"]), "source": Path(path).name}
 
 
+PAPER_3D_HOURS_30S = 347.0                  # T19 Sec. 4: 3D single-phase, 10.5 M particles, 30 s of sloshing on one GPU
+
+
+def paper_3d(profile_path: str | None, paper_run_path: str | None) -> dict | None:
+    """Issue #15 item 4: the paper's 3D case (p25 sway, dp 0.8 mm) from one sph_profile.py row, and the hours a 35 s
+    run would take, projected as (steps of the 2D paper run at the same dp for 35 s) x sqrt(2/3) / (3D steps/s).
+    sqrt(2/3) is the ratio of the smoothing lengths, h = coefh dp sqrt(2) in 2D and coefh dp sqrt(3) in 3D (T19
+    Sec. 4), which the time-step bound (eq. 18) is proportional to; measured on the p25 sway at dp 5 mm for 2.5 s,
+    3D took 51,992 steps and 2D 63,611 (ratio 0.817; docs/results/two-phase-short). A projection, not a run."""
+    if not profile_path:
+        return None
+    rows = json.loads(Path(profile_path).read_text())
+    rows = [r for r in (rows if isinstance(rows, list) else rows.get("runs", [])) if r.get("dim") == 3]
+    if not rows:
+        raise SystemExit(f"targets.py: {profile_path} has no 3D row")
+    r = max(rows, key=lambda x: x["particle_steps_per_s"])
+    out = {"device": r["device"], "dp_m": r["dp_m"], "particles": int(r["particles"]), "fluid": r.get("fluid"),
+           "steps_per_s": r["steps_per_s"], "particle_steps_per_s": r["particle_steps_per_s"],
+           "device_memory_high_bytes": r.get("device_memory_high_bytes"),
+           "device_bytes_per_particle": r.get("device_bytes_per_particle"),
+           "case": "p25 sway, first steps from rest", "source": Path(profile_path).name}
+    run = paper_run(paper_run_path)
+    if run and run["sim_time_s"] >= 35.0 - 1e-6:
+        steps = run["steps"] * math.sqrt(2.0 / 3.0)
+        hours = steps / r["steps_per_s"] / 3600.0
+        out.update({"projected_steps_35s": int(round(steps)), "projected_wall_h_35s": round(hours, 1),
+                    "paper_wall_h_30s": PAPER_3D_HOURS_30S,
+                    "projected_wall_h_30s": round(hours * 30.0 / 35.0, 1), "steps_from": run["source"]})
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--throughput", nargs="*", default=[], help="throughput results JSON files (3D rows)")
     ap.add_argument("--paper-run", default=None, help="probe NetCDF written by benchmarks/paper_run.py")
     ap.add_argument("--batch", default=None, help="JSON written by benchmarks/batch_speed.py")
+    ap.add_argument("--paper-3d", default=None, help="sph_profile.py JSON of the 3D paper case (dp 0.8 mm)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "targets.json"))
     a = ap.parse_args(argv)
-    out = {"3d": best_3d(a.throughput), "2d_paper_run": paper_run(a.paper_run), "batch": batch(a.batch)}
+    out = {"3d": best_3d(a.throughput), "2d_paper_run": paper_run(a.paper_run), "batch": batch(a.batch),
+           "3d_paper_case": paper_3d(a.paper_3d, a.paper_run)}
     cards = sorted({v.get("device") or v.get("card") for v in out.values() if v})
     out = {"card": cards[0] if len(cards) == 1 else cards,
            "command": "python benchmarks/targets.py " + " ".join(argv if argv is not None else sys.argv[1:]), **out}

@@ -106,3 +106,31 @@ def test_openfoam_ranks_writes_a_row_per_rank_count(tmp_path):
     rows = json.loads(out.read_text())["runs"]
     assert [(x["dim"], x["ranks"]) for x in rows] == [(2, 1)]
     assert rows[0]["steps"] > 0 and rows[0]["sim_s"] > 0 and rows[0]["speedup_vs_1_rank"] == 1.0
+
+
+def test_targets_projects_the_paper_3d_case_from_a_profile_row(tmp_path):
+    """targets.py --paper-3d: the 35 s projection is the 2D paper run's steps x sqrt(2/3) (h = coefh dp sqrt(dim),
+    T19 Sec. 4) over the 3D row's steps per second; a CPU row carries no device memory and the file is refused
+    when it has no 3D row."""
+    import math
+
+    import xarray as xr
+
+    paper = ROOT / "benchmarks/results/paper_run_h100_dp0.8mm_onego_probes.nc"
+    with xr.open_dataset(paper) as ds:
+        steps_2d = int(ds.attrs["n_steps"])
+    prof = tmp_path / "p3d.json"
+    prof.write_text(json.dumps([{"dim": 3, "dp_m": 8e-4, "device": "card X", "particles": 10, "fluid": 7,
+                                 "steps_per_s": 2.0, "particle_steps_per_s": 20.0}]))
+    out = tmp_path / "t.json"
+    r = _run([str(ROOT / "benchmarks/targets.py"), "--paper-run", str(paper), "--paper-3d", str(prof),
+              "--out", str(out)], tmp_path)
+    assert r.returncode == 0, r.stderr
+    case = json.loads(out.read_text())["3d_paper_case"]
+    assert case["projected_steps_35s"] == round(steps_2d * math.sqrt(2 / 3))
+    assert case["projected_wall_h_35s"] == round(steps_2d * math.sqrt(2 / 3) / 2.0 / 3600, 1)
+    assert case["device_memory_high_bytes"] is None
+    prof.write_text(json.dumps([{"dim": 2, "particles": 10, "steps_per_s": 2.0, "particle_steps_per_s": 20.0}]))
+    r = _run([str(ROOT / "benchmarks/targets.py"), "--paper-3d", str(prof), "--out", str(tmp_path / "u.json")],
+             tmp_path)
+    assert r.returncode != 0 and "no 3D row" in r.stderr and not (tmp_path / "u.json").exists()
