@@ -221,8 +221,10 @@ workflow)  # Snakemake on the GPU box: SMK_TARGET (default: the paper campaign's
 print(' '.join('sph_batch_' + b for b in c.get('sph_batches') or {}))"); do res="$res $r:runtime=$SMK_RUNTIME_MIN"; done
     res="--set-resources$res"
   fi
+  # --keep-incomplete: a batch job stopped at its wall limit fails, and Snakemake would delete the probe files its
+  # finished runs wrote (complete = 1, status "complete"; unfinished runs write none): cs40's 35 s, twice (docs/results/cs)
   timeout ${SMK_TIMEOUT:-560} python3 -m snakemake ${SMK_TARGET:-sph_batch_gpu-2d-coarse} --config campaign=$c -c1 \
-      --scheduler greedy --resources gpu=1 --rerun-incomplete $res 2>&1 | grep -v "^\s*$" | tail -40
+      --scheduler greedy --resources gpu=1 --rerun-incomplete --keep-incomplete $res 2>&1 | grep -v "^\s*$" | tail -40
   # packed: what comes back from $OUT is size-limited (a 19 MB tar of six dp 5 mm runs was left out, 2026-12-24)
   tar -cf - results/$c/sph results/$c/logs/sph 2>/dev/null | xz -4 -T0 > $OUT/sph_results.tar.xz; ls -la $OUT
   ;;
