@@ -76,7 +76,7 @@ def batch(path: str | None) -> dict | None:
             "identical_answers": sum(bool(r["identical"]) for r in b["rows"]), "source": Path(path).name}
 
 
-PAPER_3D_HOURS_30S = 347.0                  # T19 Sec. 4: 3D single-phase, 10.5 M particles, 30 s of sloshing on one GPU
+PAPER_3D_HOURS_30S = 347.0                  # T19 Sec. 5.1 (particles: Table 4): 3D single-phase, 10.5 M, 30 s, one GPU
 
 
 def paper_3d(profile_path: str | None, paper_run_path: str | None) -> dict | None:
