@@ -195,13 +195,18 @@ twophase)  # the two-phase models on CUDA (issue #12): CPU = CUDA (pytest, if th
   ;;
 tp3d)      # 3D two-phase stability (issue #12): TP3D_MODEL (riemann) at TP3D_DP (5 mm) through 2 s of the p25 sway at full
            # amplitude (benchmarks/scenes/p25-sway-short.yaml), stopping at TP3D_WALL_S (420 s) with a restart file that
-           # comes back (carry it as .gpu/tp3d_restart.npz) and that the next call resumes
+           # comes back (carry it as .gpu/tp3d_restart.npz) and that the next call resumes; TP3D_TWIN=1: then 1-phase
   m=${TP3D_MODEL:-riemann}; name=p25-sway-short_3d_${m}_dp${TP3D_DP:-0.005}
   [ -f /tmp/$name.npz ] || [ ! -f .gpu/tp3d_restart.npz ] || cp .gpu/tp3d_restart.npz /tmp/$name.npz
   timeout $(( ${TP3D_WALL_S:-420} + 90 )) python3 -m sph run benchmarks/scenes/p25-sway-short.yaml --dim 3 \
       --dp ${TP3D_DP:-0.005} --phases 2 --two-phase $m --device cuda \
       --restart-file /tmp/$name.npz --wall-limit-s ${TP3D_WALL_S:-420} --out $OUT/$name.nc 2>&1 | f | tee $OUT/$name.log | tail -25
   [ -f $OUT/$name.nc ] || { [ -f /tmp/$name.npz ] && cp /tmp/$name.npz $OUT/tp3d_restart.npz; }
+  if [ -n "$TP3D_TWIN" ]; then   # the 1-phase twin on the same card (docs/results/two-phase-short: ~41 s on an H200)
+    timeout ${TP3D_TWIN_TIMEOUT:-150} python3 -m sph run benchmarks/scenes/p25-sway-short.yaml --dim 3 --dp ${TP3D_DP:-0.005} \
+        --device cuda --out $OUT/p25-sway-short_3d_single_dp${TP3D_DP:-0.005}.nc 2>&1 | f \
+        | tee $OUT/p25-sway-short_3d_single_dp${TP3D_DP:-0.005}.log | tail -2
+  fi
   ;;
 verify)    # this tree's CUDA answers: the gpu-marked tests that need no CPU kernels (batch = solo on CUDA streams, the
            # cell list), and the two-phase CUDA files for CPU = CUDA (compare at home, as in "twophase")
