@@ -83,8 +83,9 @@ def paper_3d(profile_path: str | None, paper_run_path: str | None) -> dict | Non
     """Issue #15 item 4: the paper's 3D case (p25 sway, dp 0.8 mm) from one sph_profile.py row, and the hours a 35 s
     run would take, projected as (steps of the 2D paper run at the same dp for 35 s) x sqrt(2/3) / (3D steps/s).
     sqrt(2/3) is the ratio of the smoothing lengths, h = coefh dp sqrt(2) in 2D and coefh dp sqrt(3) in 3D (T19
-    Sec. 4), which the time-step bound (eq. 18) is proportional to; measured on the p25 sway at dp 5 mm for 2.5 s,
-    3D took 51,992 steps and 2D 63,611 (ratio 0.817; docs/results/two-phase-short). A projection, not a run."""
+    Sec. 4), which the Courant-viscous bound dt_cv of eq. 18 is proportional to (the force bound goes as sqrt(h));
+    measured on the p25 sway at dp 5 mm for 2.5 s, 3D took 51,992 steps and 2D 63,611 (ratio 0.817 against
+    sqrt(2/3) = 0.816: dt_cv binds; docs/results/two-phase-short). A projection, not a run."""
     if not profile_path:
         return None
     rows = json.loads(Path(profile_path).read_text())
