@@ -196,6 +196,12 @@ def test_initial_state_two_phase():
     assert ds.attrs["phases"] == 2 and ds.attrs["two_phase_model"] == "mokos"
     i = list(ds["probe"].values).index("P1")
     assert abs(ds["pressure"].values[0, i]) < 0.02 * scene.hydrostatic_pressure_pa("P1")
+    # P2, P3 lie in the air: the gauge reads mokos air at its full eq.-13 pressure (sph/gauges.py), the calm air
+    # column, so 0 after the calm state is subtracted; 1 Pa: the float32 air pressures above (0.3 Pa) plus the
+    # air column's rho_A g 2h = 0.2 Pa across the kernel. Before, the gauge read the mechanical P - X, +a' rho^2
+    # (~1,545 Pa here).
+    for g in ("P2", "P3"):
+        assert abs(ds["pressure"].values[0, list(ds["probe"].values).index(g)]) < 1.0, g
 
 
 def test_config_and_cli_two_phase():
