@@ -25,6 +25,12 @@ TARGET_3D_MIN_PARTICLES = 5_000_000
 TARGET_2D_PAPER_WALL_S = 300.0              # issue #15 item 2: 35 s of the 2D paper run in <= 5 min, one go
 
 
+def result_rows(path: str) -> list[dict]:
+    """The rows of a benchmark results JSON: a list of rows, or a dict with them under "runs"."""
+    data = json.loads(Path(path).read_text())
+    return data.get("runs", []) if isinstance(data, dict) else data
+
+
 def best_3d(paths: list[str]) -> dict | None:
     from sloshing import throughput
 
@@ -37,8 +43,7 @@ def best_3d(paths: list[str]) -> dict | None:
     r = t.loc[t["particle_steps_per_s"].astype(float).idxmax()]
     raw = {}
     for p in paths:
-        data = json.loads(Path(p).read_text())
-        for row in (data.get("runs", []) if isinstance(data, dict) else data):
+        for row in result_rows(p):
             if Path(p).name == r["source"] and row.get("particles") == r["particles"] and \
                     row.get("particle_steps_per_s") == r["particle_steps_per_s"]:
                 raw = row
@@ -79,17 +84,17 @@ def batch(path: str | None) -> dict | None:
 PAPER_3D_HOURS_30S = 347.0                  # T19 Sec. 5.1 (particles: Table 4): 3D single-phase, 10.5 M, 30 s, one GPU
 
 
-def paper_3d(profile_path: str | None, paper_run_path: str | None) -> dict | None:
+def paper_3d(profile_path: str | None, run: dict | None) -> dict | None:
     """Issue #15 item 4: the paper's 3D case (p25 sway, dp 0.8 mm) from one sph_profile.py row, and the hours a 35 s
     run would take, projected as (steps of the 2D paper run at the same dp for 35 s) x sqrt(2/3) / (3D steps/s).
     sqrt(2/3) is the ratio of the smoothing lengths, h = coefh dp sqrt(2) in 2D and coefh dp sqrt(3) in 3D (T19
     Sec. 4), which the Courant-viscous bound dt_cv of eq. 18 is proportional to (the force bound goes as sqrt(h));
     measured on the p25 sway at dp 5 mm for 2.5 s, 3D took 51,992 steps and 2D 63,611 (ratio 0.817 against
-    sqrt(2/3) = 0.816: dt_cv binds; docs/results/two-phase-short). A projection, not a run."""
+    sqrt(2/3) = 0.816: dt_cv binds; docs/results/two-phase-short). A projection, not a run. ``run``: the
+    2D paper run's row (:func:`paper_run`), None without one."""
     if not profile_path:
         return None
-    rows = json.loads(Path(profile_path).read_text())
-    rows = [r for r in (rows if isinstance(rows, list) else rows.get("runs", [])) if r.get("dim") == 3]
+    rows = [r for r in result_rows(profile_path) if r.get("dim") == 3]
     if not rows:
         raise SystemExit(f"targets.py: {profile_path} has no 3D row")
     r = max(rows, key=lambda x: x["particle_steps_per_s"])
@@ -98,7 +103,6 @@ def paper_3d(profile_path: str | None, paper_run_path: str | None) -> dict | Non
            "device_memory_high_bytes": r.get("device_memory_high_bytes"),
            "device_bytes_per_particle": r.get("device_bytes_per_particle"),
            "case": "p25 sway, first steps from rest", "source": Path(profile_path).name}
-    run = paper_run(paper_run_path)
     if run and run["sim_time_s"] >= 35.0 - 1e-6:
         steps = run["steps"] * math.sqrt(2.0 / 3.0)
         hours = steps / r["steps_per_s"] / 3600.0
@@ -116,8 +120,9 @@ def main(argv=None):
     ap.add_argument("--paper-3d", default=None, help="sph_profile.py JSON of the 3D paper case (dp 0.8 mm)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "targets.json"))
     a = ap.parse_args(argv)
-    out = {"3d": best_3d(a.throughput), "2d_paper_run": paper_run(a.paper_run), "batch": batch(a.batch),
-           "3d_paper_case": paper_3d(a.paper_3d, a.paper_run)}
+    run = paper_run(a.paper_run)
+    out = {"3d": best_3d(a.throughput), "2d_paper_run": run, "batch": batch(a.batch),
+           "3d_paper_case": paper_3d(a.paper_3d, run)}
     cards = sorted({v.get("device") or v.get("card") for v in out.values() if v})
     out = {"card": cards[0] if len(cards) == 1 else cards,
            "command": "python benchmarks/targets.py " + " ".join(argv if argv is not None else sys.argv[1:]), **out}

@@ -9,9 +9,10 @@ t_k = k / rate (default 1 kHz) the total pressure is the Shepard-normalised kern
 
 over fluid particles of every phase (two-phase: water and air, the background pressure X of each
 particle's material removed, so that p is the mixture pressure of docs/TWO_PHASE.md Sec. 1.8; X = 0 single
-phase). P~ is the pressure continuous across the interface: the EOS pressure, and for mokos air its full eq.-13
-pressure P - a' rho^2 (schemes.twophase.full_pressure; the Newton initial state compresses the air by a' rho^2 to
-carry the cohesion, which a gauge read as +1,575 Pa in the air of p50-rest before, 2026-12-24), taken at the first step with t >= t_k (time offset < dt ~ 6 us, stored at the nominal t_k).
+phase), taken at the first step with t >= t_k (time offset < dt ~ 6 us, stored at the nominal t_k). P~ is the
+pressure continuous across the interface: the EOS pressure, and for mokos air its full eq.-13 pressure
+P - a' rho^2 (schemes.twophase.full_pressure; the Newton initial state compresses the air by a' rho^2 to carry
+the cohesion, which the gauges in the air of p50-rest read as +1,575 Pa before 2026-12-24).
 If the kernel sum sum_b W m_b/rho_b is below `gauge_min_kernel_sum` (0.5, DualSPHysics'
 MeasureTool default) the gauge is dry: total p = 0. The probe contract (sloshing.probes) subtracts the
 calm state once, so such a gauge reads minus its calm-water hydrostatic pressure when it is submerged at
@@ -36,7 +37,7 @@ from .eos import Material
 from .kernels import wendland_w
 from .model import Clock, Params, Particles
 from .motion import Motion, motion_sample_q, rigid_pos
-from .schemes.twophase import full_pressure
+from .schemes.twophase import WATER, full_pressure
 
 
 @wp.func
@@ -97,7 +98,7 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: Ce
                 if r < 2.0 * h:
                     mat = mats[P.mat[j]]
                     w = wendland_w(r / h, prm.ad) * mat.mass / P.rho[j]
-                    num += w * (full_pressure(prm, P.prs[j], P.rho[j], P.mat[j] != 0) - mat.background)
+                    num += w * (full_pressure(prm, P.prs[j], P.rho[j], P.mat[j] != WATER) - mat.background)
                     den += w
     p = float(0.0)
     if den >= prm.gauge_min_ksum:
