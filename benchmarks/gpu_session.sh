@@ -6,7 +6,10 @@
 #   python benchmarks/warm_cuda_cache.py --arch 90 --lanes 4 --out .gpu/kcache     # CUDA binaries, built here
 # call 1 carries .gpu/site.part-00 and .gpu/kcache (or .gpu/kcache.tar.xz: tar -cJf .gpu/kcache.tar.xz -C .gpu/kcache .)
 # (and .whl, if any) and runs phase "stage"; call 2, right after
-# (an idle machine goes back after ~30 s), carries .gpu/site.part-01 and runs any phase (it unpacks Warp first).
+# (an idle machine goes back after ~30 s), carries the last part and runs any phase (it unpacks Warp first).
+# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396), so the pack may need thirds
+# (cat .gpu/site.part-0? > s; rm .gpu/site.part-0?; split -n 3 -d s .gpu/site.part-): "stage" then runs once per
+# part but the last, each call carrying its part (stage keeps every part it is given).
 # The workflow on the GPU box (phase "workflow": Snakemake and what it needs, Python 3.12 wheels):
 #   bash benchmarks/pack_workflow.sh      # -> .gpu/whl
 # A call carries at most 64 MiB with the working tree (~15 MiB), so .gpu/whl (~12 MiB) and the restart files of
@@ -22,7 +25,7 @@ case $phase in
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
-  mkdir -p /tmp/stage && cp .gpu/site.part-00 /tmp/stage/ || exit 3
+  mkdir -p /tmp/stage && cp .gpu/site.part-?? /tmp/stage/ || exit 3
   mkdir -p /tmp/kcache && { [ ! -d .gpu/kcache ] || cp -r .gpu/kcache/. /tmp/kcache/; }
   [ ! -f .gpu/kcache.tar.xz ] || tar -xJf .gpu/kcache.tar.xz -C /tmp/kcache || exit 3   # the cache packed (1/14 the size)
   if ls .whl/*.whl >/dev/null 2>&1; then   # extra wheels (pack-warp.sh can also put them into the Warp halves)
@@ -44,8 +47,9 @@ if [ "$phase" = carry ]; then
 fi
 if [ ! -d /tmp/site/warp ]; then
   test -f /tmp/stage/site.part-00 || { echo "fresh machine: repeat the stage call"; exit 3; }
-  test -f .gpu/site.part-01 || { echo "carry .gpu/site.part-01"; exit 3; }
-  mkdir -p /tmp/site && cat /tmp/stage/site.part-00 .gpu/site.part-01 | tar -xJ -C /tmp/site || exit 3
+  ls .gpu/site.part-?? >/dev/null 2>&1 || { echo "carry the pack's last part (.gpu/site.part-NN)"; exit 3; }
+  cp .gpu/site.part-?? /tmp/stage/ || exit 3
+  mkdir -p /tmp/site && cat /tmp/stage/site.part-?? | tar -xJ -C /tmp/site || { echo "incomplete pack: stage the missing parts"; exit 3; }
 fi
 install_wheels
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv
