@@ -36,7 +36,30 @@ def device_memory(dev, n: int) -> dict:
     return {"device_memory_high_bytes": high, "device_bytes_per_particle": round(high / n, 1)}
 
 
-def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None, extra=None):
+def kernel_times(s, steps: int) -> dict:
+    """Device time of each kernel, memset and copy of `steps` eager steps, per step [us], largest first: CUDA
+    events around every activity (wp.timing_begin, Warp 1.19), so a stage's kernels show one by one (the whole-step
+    figure above is a graph's; launch latency is not in these). Runs whole rebuild periods, so that the list
+    rebuild's share is per step as in a run. {} on the CPU."""
+    if not s.device.is_cuda:
+        return {}
+    every = s.rebuild_every or 10
+    steps = max(every, steps - steps % every)
+    s._step(0)                          # eager module use before timing
+    wp.synchronize_device(s.device)
+    wp.timing_begin(cuda_filter=wp.TIMING_ALL)
+    for k in range(steps):
+        s._step(k)
+    results = wp.timing_end()
+    per = {}
+    for r in results:
+        name = r.name.split("kernel ")[-1]
+        per[name] = per.get(name, 0.0) + r.elapsed * 1e3 / steps     # elapsed [ms]
+    return {k: round(v, 3) for k, v in sorted(per.items(), key=lambda kv: -kv[1])}
+
+
+def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", skin_h=None, rebuild=None, extra=None,
+            kernel_steps=0):
     extra = dict(extra or {})
     extra.update({k: v for k, v in (("skin_h", skin_h), ("rebuild", rebuild)) if v is not None})
     cfg = sph.RunConfig.flat(dim=dim, dp=dp, coefh=coefh, device=device, progress=False, lanes=lanes,
@@ -49,6 +72,7 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
     done = s.steps_done() - before
     dev = s.device
     stage_us = s.profile(reps)         # the solver's public hook; the state moves a little, s is discarded after
+    kernel_us = kernel_times(s, kernel_steps) if kernel_steps else {}
     return dict(**device_memory(dev, s.n), scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes,
                 lane_sums=cfg.tuning.lane_sums, skin_h=s.skin_h,
                 nbr_layout="columns" if s.model.params.nbr_transposed else "rows", config_overrides=extra,
@@ -56,7 +80,8 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
                 max_neighbours=s.max_nbr, device=dev.name if dev.is_cuda else "cpu", warp_version=wp.__version__,
                 solver_version=sph.__version__, steps=done, wall_s=round(wall, 4), steps_per_s=round(done / wall, 1),
                 us_per_step=round(wall / done * 1e6, 2), particle_steps_per_s=s.n * done / wall,
-                fluid_particle_steps_per_s=s.n_fluid * done / wall, stage_us=stage_us)
+                fluid_particle_steps_per_s=s.n_fluid * done / wall, stage_us=stage_us,
+                **({"kernel_us_per_step": kernel_us} if kernel_us else {}))
 
 
 def main():
@@ -75,6 +100,8 @@ def main():
     ap.add_argument("--layout", default=None, choices=("auto", "rows", "columns"), help="neighbour-list layout")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                     help="any other RunConfig field (number or word), repeatable: --set grid_cell_factor=0.5")
+    ap.add_argument("--kernel-steps", type=int, default=0,
+                    help="also time each kernel over this many eager steps (CUDA events; kernel_us_per_step)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     extra = {"nbr_layout": a.layout} if a.layout else {}
@@ -83,7 +110,7 @@ def main():
     for ln in [int(x) for x in a.lanes.split(",") if x]:
         try:
             row = profile(a.scene, a.dim, a.dp, ln, a.device, a.steps, a.reps, a.coefh, a.boundary, a.skin_h, a.rebuild,
-                          extra)
+                          extra, a.kernel_steps)
         except Exception as e:          # record and go on: one failing variant must not lose the others
             row = dict(dim=a.dim, dp_m=a.dp, lanes=ln, error=f"{type(e).__name__}: {str(e)[:300]}")
         rows.append(row)
