@@ -64,7 +64,11 @@ def pressure_overlay(datasets: dict[str, xr.Dataset], path: str | Path, window_s
                      probes: list[str] | None = None) -> Path:
     """Hydrodynamic pressure histories of several runs, one panel per probe (``probes``: only these); below them
     the wave-probe elevation ``elevation_m`` (mm, NaN gaps: dry or full line), one panel per wave probe, for the
-    runs whose files carry it (``sloshing.probes`` contract version 3). ``xlim_s``: the time axis' span (s)."""
+    runs whose files carry it (``sloshing.probes`` contract version 3). ``xlim_s``: the time axis' span (s); only
+    the samples inside it are drawn, so that the value axes scale to what is shown (an impact spike outside the
+    span would otherwise flatten the panels)."""
+    if xlim_s is not None:
+        datasets = {n: ds.sel(time=slice(*xlim_s)) for n, ds in datasets.items()}
     first = next(iter(datasets.values()))
     if probes is None:
         probes = list(first["probe"].values)
