@@ -54,7 +54,7 @@ def main(argv=None):
     tiled = {int(x) for x in args.lanes.split(",") if int(x) > 1}
     for scheme in SCHEMES.values():
         ks = interaction.kernels(scheme)
-        for key in ("interact", "interact_lanes", "combine_lanes"):
+        for key in ("interact", "interact_lanes", "combine_lanes", "combine_correct"):
             jobs.append((ks[key].module, {DEFAULT_BLOCK_DIM}))
         jobs.append((ks["interact_tiled"].module, tiled))
     for m, dims in jobs:

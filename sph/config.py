@@ -78,6 +78,10 @@ class Numerics:
     """fixed-interval rebuilds, a particle past 0.4 of the skin before its rebuild while none has moved half of it
     (no pair missing yet): 'rebuild' (rebuild now, halve the interval, go on; counted in the probe file's
     skin_overruns) or 'abort' (stop). Past half the skin the run always stops [-]"""
+    skin_relax_steps: int = 50000
+    """after skin overruns shortened the fixed rebuild interval: the configured interval again once this many steps
+    have passed without another (an impact's fast jet need not keep the whole run rebuilding every 2 steps); 0:
+    keep the shortened interval to the end [steps]"""
     max_neighbours: int | None = None
     """list capacity per particle (None: from the lattice density)"""
     sort_every: int = 2000
@@ -112,6 +116,9 @@ class Tuning:
     """cell-list cell = factor x list radius [-]"""
     steps_per_graph: int = 100
     """CUDA: steps captured per graph launch"""
+    fuse_corrector: bool = True
+    """lanes > 1 with 'scratch' sums: the second pass's combine and the corrector in one kernel (the same
+    arithmetic, one launch less per step; sph/interaction.py combine_correct)"""
 
 
 @dataclass
@@ -301,6 +308,8 @@ class RunConfig:
         if nu.fallback_rebuild_every is not None and (int(nu.fallback_rebuild_every) != nu.fallback_rebuild_every
                                                       or nu.fallback_rebuild_every < 1):
             raise ValueError(f"fallback_rebuild_every must be an integer >= 1, got {nu.fallback_rebuild_every}")
+        if int(nu.skin_relax_steps) != nu.skin_relax_steps or nu.skin_relax_steps < 0:
+            raise ValueError(f"skin_relax_steps must be an integer >= 0, got {nu.skin_relax_steps}")
         if nu.max_neighbours is not None and (int(nu.max_neighbours) != nu.max_neighbours or nu.max_neighbours < 8):
             raise ValueError(f"max_neighbours must be an integer >= 8, got {nu.max_neighbours}")
         if int(nu.sort_every) != nu.sort_every or nu.sort_every < 0:
@@ -360,7 +369,8 @@ class RunConfig:
         fingerprints. Device tuning is included: it changes the order of the neighbour sums."""
         out = self.as_flat()
         for k in ("end_time", "device", "check_every_s", "progress", "preset",   # a preset's effect is in its values
-                  "restart_file", "restart_every_s", "wall_limit_s"):
+                  "restart_file", "restart_every_s", "wall_limit_s",
+                  "fuse_corrector"):     # the same arithmetic either way (tests/test_sph_fused.py)
             out.pop(k)
         return out
 

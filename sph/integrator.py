@@ -150,12 +150,12 @@ def set_aside(prm: Params, C: Clock, i: int, p: wp.vec3, reason: int):
         raise_error(C, ERR_STRAYS, i, p)
 
 
-@wp.kernel
-def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.array(dtype=wp.vec3),
-              P: Particles, R: Rates, L: Lists, C: Clock):
-    """Full step (module doc) with the blow-up checks; flags a list rebuild once a particle moved more than
-    Params.disp_rebuild since the last build."""
-    i = wp.tid()
+@wp.func
+def correct(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.array(dtype=wp.vec3),
+            P: Particles, R: Rates, L: Lists, C: Clock, i: int):
+    """Full step of particle i (module doc) with the blow-up checks; flags a list rebuild once a particle moved
+    more than Params.disp_rebuild since the last build. Reads particle i's rates and state alone, so a kernel whose
+    other threads read no neighbour's state may call it (sph/interaction.py combine_correct)."""
     if i == 0:
         C.dt_min[0] = 1.0e30          # the predictor has read it: open the next step's reduction
     d = C.dt[0]
@@ -206,6 +206,13 @@ def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: w
         if d2 > prm.disp_exact * prm.disp_exact:
             flag = flag + SKIN_BROKEN_W    # past half the skin: a pair may be missing from the list
         wp.atomic_max(C.rebuild_flag, 0, flag)
+
+
+@wp.kernel
+def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.array(dtype=wp.vec3),
+              P: Particles, R: Rates, L: Lists, C: Clock):
+    """The full step of every particle (correct)."""
+    correct(prm, mats, mo, planes, P, R, L, C, wp.tid())
 
 
 @wp.kernel

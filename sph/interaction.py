@@ -5,7 +5,9 @@ of three ways (Tuning.lanes, Tuning.lane_sums):
 * ``interact_tiled``  one block of `lanes` threads per particle; tile reductions combine the lanes;
 * ``interact_lanes`` + ``combine_lanes``  n x lanes threads in an ordinary launch (full blocks); lane l
   sums entries l, l + lanes, ... into a scratch row, and a second kernel adds the rows in lane order
-  (deterministic, no atomics).
+  (deterministic, no atomics). ``combine_correct`` is ``combine_lanes`` followed by the corrector of the same
+  particle (sph/integrator.py correct) in one kernel, for the step's second pass: the sums are done by then, so
+  no thread reads a neighbour that another thread is moving (Tuning.fuse_corrector); one launch less per step.
 
 All three give the same sums up to the order of the additions (float round-off).
 """
@@ -14,7 +16,9 @@ All three give the same sums up to the order of the additions (float round-off).
 import warp as wp
 
 from .eos import Material
+from .integrator import correct
 from .model import Clock, Lists, Params, Particles, Rates
+from .motion import Motion
 
 _CACHE = {}
 
@@ -52,10 +56,9 @@ def kernels(scheme):
         i = t // lanes
         part[t] = to_vec(sums_of(prm, mats, P, L, i, t - i * lanes, lanes, want_shift))
 
-    @wp.kernel(module="unique")
-    def combine_lanes(prm: Params, mats: wp.array(dtype=Material), P: Particles, R: Rates, C: Clock, lanes: int,
-                      part: wp.array(dtype=vec_t), want_dt: int, want_shift: int):
-        i = wp.tid()
+    @wp.func
+    def lane_total(part: wp.array(dtype=vec_t), i: int, lanes: int):
+        """Particle i's sums: its lanes' rows added in lane order (the max-combined entry by a max)."""
         tot = vec_t()
         vmax = float(0.0)
         for lane in range(lanes):
@@ -63,8 +66,23 @@ def kernels(scheme):
             tot += q
             vmax = wp.max(vmax, q[max_idx])
         tot[max_idx] = vmax
-        rates_of(prm, mats, P, R, C, i, from_vec(tot), want_dt, want_shift)
+        return from_vec(tot)
+
+    @wp.kernel(module="unique")
+    def combine_lanes(prm: Params, mats: wp.array(dtype=Material), P: Particles, R: Rates, C: Clock, lanes: int,
+                      part: wp.array(dtype=vec_t), want_dt: int, want_shift: int):
+        i = wp.tid()
+        rates_of(prm, mats, P, R, C, i, lane_total(part, i, lanes), want_dt, want_shift)
+
+    @wp.kernel(module="unique")
+    def combine_correct(prm: Params, mats: wp.array(dtype=Material), P: Particles, R: Rates, C: Clock, lanes: int,
+                        part: wp.array(dtype=vec_t), want_shift: int, mo: Motion, planes: wp.array(dtype=wp.vec3),
+                        L: Lists):
+        i = wp.tid()
+        rates_of(prm, mats, P, R, C, i, lane_total(part, i, lanes), 0, want_shift)
+        correct(prm, mats, mo, planes, P, R, L, C, i)
 
     _CACHE[scheme] = out = {"interact": interact, "interact_tiled": interact_tiled,
-                            "interact_lanes": interact_lanes, "combine_lanes": combine_lanes, "n_sums": n_sums}
+                            "interact_lanes": interact_lanes, "combine_lanes": combine_lanes,
+                            "combine_correct": combine_correct, "n_sums": n_sums}
     return out

@@ -459,6 +459,9 @@ class Solver:
             self._lane_part = wp.zeros(n * self.lanes, dtype=SCHEMES[scheme].vec_sums, device=dev)
         self.rebuild_every = rebuild_schedule(config, dev, lp.fallback_rebuild_every)
         self.skin_overruns = 0        # overruns the lists were rebuilt for (check_error, Numerics.skin_overrun)
+        self.configured_rebuild_every = self.rebuild_every
+        self.overrun_at = -1          # host step of the last overrun repaired (-1: none); Numerics.skin_relax_steps
+        self.relaxations = 0          # returns to the configured interval (relax_interval)
         self._graph = None
         self._graph_steps = 0
         self.stream = None            # a CUDA stream of its own (sph.batch), else the device's current stream
@@ -504,6 +507,24 @@ class Solver:
         else:
             wp.launch(k["interact"], self.n, inputs=base + [st.lists, st.rates, st.clock, want_dt, want_shift],
                       device=self.device)
+
+    @property
+    def fused_corrector(self) -> bool:
+        """The second pass's combine and the corrector run as one kernel (Tuning.fuse_corrector; the lanes path
+        only: with one thread per particle the sums and the moves would share a kernel, so it stays two)."""
+        tu = self.cfg.tuning
+        return bool(tu.fuse_corrector) and self.lanes > 1 and tu.lane_sums == "scratch"
+
+    def interact_and_correct(self):
+        """The second interaction pass and the corrector: lane sums, then combine + full step in one kernel."""
+        st, m, k = self.state, self.model, self._kernels
+        want_shift = 1 if self.cfg.physics.shifting else 0
+        L = self.lanes
+        base = [m.params, m.materials, st.particles]
+        wp.launch(k["interact_lanes"], self.n * L, inputs=base + [st.lists, L, want_shift, self._lane_part],
+                  device=self.device)
+        wp.launch(k["combine_correct"], self.n, inputs=base + [st.rates, st.clock, L, self._lane_part, want_shift,
+                                                                 m.motion, m.planes, st.lists], device=self.device)
 
     def predictor(self, check_skin: bool):
         st, m = self.state, self.model
@@ -552,6 +573,10 @@ class Solver:
         }
         if self.cfg.physics.boundary == "mdbc":
             out["mdbc boundary density"] = lambda: self.boundary_density(0.0)
+        if self.fused_corrector:
+            out["second pass + corrector (fused)"] = self.interact_and_correct
+        else:
+            out["corrector"] = self.corrector
         return out
 
     def profile(self, reps: int = 50) -> dict:
@@ -593,8 +618,11 @@ class Solver:
         self.predictor(check_skin)
         if self.cfg.physics.mdbc_corrector:
             self.boundary_density(0.5)
-        self.interact(0)
-        self.corrector()
+        if self.fused_corrector:
+            self.interact_and_correct()
+        else:
+            self.interact(0)
+            self.corrector()
         self.advance_time()
         self.sample_gauges()
 
@@ -632,9 +660,13 @@ class Solver:
         """Issue nsteps steps (CUDA: replay of a captured graph)."""
         if not (self.device.is_cuda and self.cfg.tuning.steps_per_graph > 0):
             for _ in range(nsteps):
+                if self.relax_at() == self.host_steps:
+                    self.relax_interval()
                 self._step(self.host_steps)
                 self.host_steps += 1
             return
+        if self.relax_at() is not None and self.relax_at() <= self.host_steps:
+            self.relax_interval()
         k = self.cfg.tuning.steps_per_graph
         if self.rebuild_every is not None and k % self.rebuild_every != 0:
             k = max(self.rebuild_every, (k // self.rebuild_every) * self.rebuild_every)
@@ -667,6 +699,8 @@ class Solver:
                     # nothing has run, so recapture with fixed-interval rebuilds.
                     self._fallback_capture(k, e)
         reps = max(1, nsteps // self._graph_steps) if nsteps > 0 else 0
+        if self.relax_at() is not None and self.relax_at() > self.host_steps:   # stop at the relaxation step
+            reps = min(reps, max(1, (self.relax_at() - self.host_steps) // self._graph_steps))
         for _ in range(reps):
             wp.capture_launch(self._graph)
             self.host_steps += self._graph_steps
@@ -712,13 +746,42 @@ class Solver:
             speed = float(np.linalg.norm(self.state.vel.numpy()[fluid], axis=1).max(initial=0.0))
             self.state.err.zero_()
             self.rebuild_lists()
+        # the steps issued after the overrun did nothing (dt = 0): count the steps done, so that the schedule
+        # (rebuilds, sorts, relax_at) hangs on the flow's own steps and a resumed run keeps it
+        self.host_steps = self.steps_done()
         old = self.rebuild_every
         self.rebuild_every = max(1, old // 2)
         self.skin_overruns += 1
+        self.overrun_at = self.host_steps
         self._graph = None           # recapture with the new interval
+        relax = self.cfg.numerics.skin_relax_steps
         print(f"[sph] note: {where}: moved past 0.4 of the skin in fewer than {old} steps (fastest fluid particle "
-              f"{speed:.3g} m/s = {speed / self.c0:.3f} c0); lists rebuilt, rebuilding every {self.rebuild_every} step(s) from here",
-              file=sys.stderr, flush=True)
+              f"{speed:.3g} m/s = {speed / self.c0:.3f} c0); lists rebuilt, rebuilding every {self.rebuild_every} step(s)"
+              + (f" until step {self.relax_at()}" if relax else " from here"), file=sys.stderr, flush=True)
+
+    def relax_at(self) -> int | None:
+        """The host step at which the configured rebuild interval returns after an overrun shortened it
+        (Numerics.skin_relax_steps after the last overrun, on a whole graph's boundary on CUDA so that a resumed
+        run relaxes when the uninterrupted one does); None when nothing is to relax."""
+        relax = self.cfg.numerics.skin_relax_steps
+        if not relax or self.overrun_at < 0 or self.rebuild_every is None or \
+                self.rebuild_every >= (self.configured_rebuild_every or 0):
+            return None
+        at = self.overrun_at + relax
+        if self.device.is_cuda and self.cfg.tuning.steps_per_graph > 0:
+            k = self.cfg.tuning.steps_per_graph
+            at = -(-at // k) * k
+        return at
+
+    def relax_interval(self) -> None:
+        """Back to the configured rebuild interval (relax_at): rebuild the lists now and recapture."""
+        with self.stream_scope():
+            self.rebuild_lists()
+        self.rebuild_every = self.configured_rebuild_every
+        self.relaxations += 1
+        self._graph = None
+        print(f"[sph] note: step {self.host_steps}: no skin overrun in {self.cfg.numerics.skin_relax_steps} steps; "
+              f"rebuilding every {self.rebuild_every} steps again", file=sys.stderr, flush=True)
 
     def stream_scope(self):
         """The context in which this solver's work is issued: its own CUDA stream when it has one (sph.batch:
@@ -960,7 +1023,8 @@ class Solver:
         data = {k: getattr(self.state, k).numpy() for k in State.CHECKPOINT}
         data["fingerprint"] = np.array(json.dumps(self.fingerprint()))
         data["host"] = np.array([self.host_steps, self.wall_time if wall_time_s is None else wall_time_s,
-                                 self.rebuild_every or 0, self.skin_overruns])
+                                 self.rebuild_every or 0, self.skin_overruns, self.overrun_at,
+                                 self.relaxations])
         data["snapshot_times"] = np.array([[sn.request_s, sn.time_s] for sn in self.snapshots], dtype=np.float64
                                           ).reshape(-1, 2)
         for i, sn in enumerate(self.snapshots):
@@ -988,6 +1052,8 @@ class Solver:
         if len(host) >= 4:               # the interval as skin overruns left it (recover_skin_overrun)
             self.rebuild_every = int(host[2]) or None
             self.skin_overruns = int(host[3])
+        if len(host) >= 6:               # and when it last shortened it, and how often it came back (relax_at)
+            self.overrun_at, self.relaxations = int(host[4]), int(host[5])
         import sloshing.probes
 
         self.snapshots = [sloshing.probes.Snapshot(float(req), float(t), *data[f"snapshot_{i}"])

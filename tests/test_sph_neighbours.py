@@ -103,11 +103,11 @@ def test_list_rebuild_follows_displacement():
     assert int(s.state.n_rebuilds.numpy()[0]) == n0 + 1
 
 
-def _dam(rebuild):
+def _dam(rebuild, **kw):
     a = 0.05
     case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
     return sph.Solver(case, sph.RunConfig.flat(dim=2, dp=a / 10, coefsound=20.0, device="cpu", progress=False,
-                                          rebuild=rebuild, sort_every=0))
+                                          rebuild=rebuild, sort_every=0, **kw))
 
 
 def test_fixed_interval_rebuild_matches_adaptive():
@@ -200,3 +200,26 @@ def test_skin_overrun_state_survives_a_restart(tmp_path):
     s2.advance_to(0.05)
     assert (s2.rebuild_every, s2.skin_overruns) == (s1.rebuild_every, s1.skin_overruns)
     np.testing.assert_array_equal(s1.state.pos.numpy(), s2.state.pos.numpy())
+
+
+def test_shortened_interval_relaxes_and_the_flow_stays_that_of_timely_rebuilds(tmp_path):
+    """Numerics.skin_relax_steps: after an overrun halved the interval, the configured one comes back once that
+    many steps pass without another, and a later overrun is repaired again. Each return is a rebuild at the
+    current positions, so the flow is still the adaptive run's to round-off (the tolerance of the tests above),
+    and a restart in the middle repeats the uninterrupted run bit for bit (the schedule travels in the file)."""
+    t_end = 0.06
+    s1, s2 = _dam("auto"), _dam(40, skin_relax_steps=30)
+    s1.advance_to(t_end)
+    s2.advance_to(t_end)
+    assert s2.relaxations >= 1 and s2.skin_overruns > s2.relaxations - 1
+    assert s1.steps_done() == s2.steps_done()
+    np.testing.assert_allclose(s1.state.pos.numpy(), s2.state.pos.numpy(), atol=1e-5)
+    f = str(tmp_path / "r.npz")
+    s3 = _dam(40, skin_relax_steps=30)
+    s3.advance_to(0.03)
+    s3.save_checkpoint(f)
+    s4 = _dam(40, skin_relax_steps=30)
+    s4.load_checkpoint(f)
+    s4.advance_to(t_end)
+    assert (s4.rebuild_every, s4.skin_overruns, s4.relaxations) == (s2.rebuild_every, s2.skin_overruns, s2.relaxations)
+    np.testing.assert_array_equal(s2.state.pos.numpy(), s4.state.pos.numpy())
