@@ -120,9 +120,15 @@ def main(argv=None):
     ap.add_argument("--paper-3d", default=None, help="sph_profile.py JSON of the 3D paper case (dp 0.8 mm)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results" / "targets.json"))
     a = ap.parse_args(argv)
-    run = paper_run(a.paper_run)
-    out = {"3d": best_3d(a.throughput), "2d_paper_run": run, "batch": batch(a.batch),
-           "3d_paper_case": paper_3d(a.paper_3d, run)}
+    for p in [*a.throughput, a.paper_run, a.batch, a.paper_3d]:
+        if p is not None and not Path(p).is_file():
+            ap.error(f"no results file {p}")
+    try:
+        run = paper_run(a.paper_run)
+        out = {"3d": best_3d(a.throughput), "2d_paper_run": run, "batch": batch(a.batch),
+               "3d_paper_case": paper_3d(a.paper_3d, run)}
+    except (OSError, ValueError, KeyError, TypeError) as e:     # a file that is not the results file it should be
+        sys.exit(f"targets.py: error: {type(e).__name__}: {e}")
     cards = sorted({v.get("device") or v.get("card") for v in out.values() if v})
     out = {"card": cards[0] if len(cards) == 1 else cards,
            "command": "python benchmarks/targets.py " + " ".join(argv if argv is not None else sys.argv[1:]), **out}

@@ -134,3 +134,16 @@ def test_targets_projects_the_paper_3d_case_from_a_profile_row(tmp_path):
     r = _run([str(ROOT / "benchmarks/targets.py"), "--paper-3d", str(prof), "--out", str(tmp_path / "u.json")],
              tmp_path)
     assert r.returncode != 0 and "no 3D row" in r.stderr and not (tmp_path / "u.json").exists()
+
+
+def test_targets_refuses_missing_or_foreign_files_in_one_line(tmp_path):
+    """A results file that is not there, or is not the file it should be, stops targets.py with one line on stderr
+    (no traceback) and a non-zero exit, and writes no targets file."""
+    out = tmp_path / "t.json"
+    r = _run([str(ROOT / "benchmarks/targets.py"), "--batch", str(tmp_path / "none.json"), "--out", str(out)], tmp_path)
+    assert r.returncode == 2 and "no results file" in r.stderr and "Traceback" not in r.stderr and not out.exists()
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    r = _run([str(ROOT / "benchmarks/targets.py"), "--batch", str(bad), "--out", str(out)], tmp_path)
+    assert r.returncode != 0 and "Traceback" not in r.stderr and not out.exists()
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
