@@ -20,8 +20,8 @@ export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|carry|mini|quick|profile|one|compare|bar|finish|paper|sweep|batch|twophase|tp3d|verify|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar finish paper sweep batch twophase tp3d verify workflow)" >&2; exit 2 ;;
+  stage|carry|mini|quick|profile|one|compare|bar|trees|finish|paper|sweep|batch|twophase|tp3d|verify|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar trees finish paper sweep batch twophase tp3d verify workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -155,6 +155,21 @@ bar)       # the redesign's speed bar (issue #11: within 3 %): this tree against
           --lanes 4 --out $OUT/prof/${tree}_3d_$r.json 2>&1 | f | cut -c1-400)
     done
   done
+  tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
+  ;;
+trees)     # variants as committed trees, same card, same call: TREES2D / TREES3D name trees .gpu/t_<name> (git archive
+           # <commit> sph sloshing benchmarks/sph_profile.py benchmarks/overrides.py data pyproject.toml | tar -x -C
+           # .gpu/t_<name>, carried) or "new" (this tree), each at its CUDA defaults; 2D p25 sway dp 0.8 mm REPS times in
+           # alternating order, 3D dp 1.6 mm once, 2D two-phase riemann dp 1.6 mm once per TREES2P; all profiles in one tar
+  mkdir -p $OUT/prof
+  tp() {   # tree name dim dp steps reps extra...
+    local dir=.gpu/t_$1; [ $1 = new ] && dir=.
+    (cd $dir && PYTHONPATH=/tmp/site timeout 120 python3 benchmarks/sph_profile.py --device cuda --dim $3 --dp $4 --steps $5 \
+        --reps $6 --lanes 4 "${@:7}" --out $OUT/prof/$2.json 2>&1 | f | grep -o '"us_per_step": [0-9.]*' | sed "s|^|$2 |")
+  }
+  for r in $(seq 1 ${REPS:-2}); do for t in ${TREES2D:-base new}; do tp $t ${t}_2d_$r 2 0.8e-3 3000 10; done; done
+  for t in ${TREES3D:-}; do tp $t ${t}_3d_1 3 1.6e-3 60 2; done
+  for t in ${TREES2P:-}; do tp $t ${t}_2p_1 2 1.6e-3 1000 5 --set phases=2 --set two_phase=riemann; done
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
 finish)    # a short session: answers, the 2D paper run to its end (solver defaults), then the
