@@ -35,7 +35,7 @@ import warp as wp
 from .cells import CellGrid, box_cell_slots, query_box
 from .eos import Material
 from .kernels import wendland_w
-from .model import Clock, Params, Particles
+from .model import Clock, Params, Particles, advance_clock, time_after_step
 from .motion import Motion, motion_sample_q, rigid_pos
 from .schemes.twophase import WATER, full_pressure
 
@@ -71,7 +71,7 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: Ce
     """Total pressure at each gauge (module doc) for every sample time passed by the current step; threads
     n_gauges.. evaluate the water fraction at the wave-probe line points (wave_surface finishes them)."""
     g = wp.tid()
-    t = C.time[0]
+    t = time_after_step(C)            # launched before the clock moves (Solver.sample_gauges)
     if g >= n_gauges:
         kw = wave_next[0]
         if sample_due(prm, kw, t):
@@ -110,13 +110,11 @@ def sample_gauges(prm: Params, mats: wp.array(dtype=Material), mo: Motion, G: Ce
     gauge_next[g] = k
 
 
-@wp.kernel
-def wave_surface(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype=int),
-                 line_z: wp.array(dtype=float), d_swl: float, wave_frac: wp.array(dtype=float),
-                 wave_next: wp.array(dtype=int), wave_buf: wp.array2d(dtype=float)):
-    """One thread: for every sample time passed by the current step, each line's highest 0.5 crossing of the
-    water fraction minus d (m), NaN where the line is dry or full (module doc)."""
-    t = C.time[0]
+@wp.func
+def wave_lines(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype=int),
+               line_z: wp.array(dtype=float), d_swl: float, wave_frac: wp.array(dtype=float),
+               wave_next: wp.array(dtype=int), wave_buf: wp.array2d(dtype=float)):
+    t = time_after_step(C)
     k = wave_next[0]
     if not sample_due(prm, k, t):
         return
@@ -137,3 +135,15 @@ def wave_surface(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype
             wave_buf[k, w] = e
             k += 1
     wave_next[0] = k
+
+
+@wp.kernel
+def wave_surface(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype=int),
+                 line_z: wp.array(dtype=float), d_swl: float, wave_frac: wp.array(dtype=float),
+                 wave_next: wp.array(dtype=int), wave_buf: wp.array2d(dtype=float), advance: int):
+    """One thread: for every sample time passed by the current step, each line's highest 0.5 crossing of the
+    water fraction minus d (m), NaN where the line is dry or full (module doc); then, with advance, the end of the
+    step (advance_clock: a single-thread kernel of its own would cost the step one more launch)."""
+    wave_lines(prm, C, n_lines, line_start, line_z, d_swl, wave_frac, wave_next, wave_buf)
+    if advance != 0:
+        advance_clock(C)

@@ -26,7 +26,7 @@ import warp as wp
 
 from .eos import Material, tait_pressure
 from .model import (ERR_DENSITY, ERR_DT, ERR_LEFT_TANK, ERR_NAN, ERR_SKIN, ERR_SKIN_OVERRUN, ERR_STRAYS, SKIN_BROKEN,
-                    Clock, Lists, Params, Particles, Rates, density_band, pack_pr, pack_vp, raise_error, record_event)
+                    Clock, Lists, Params, Particles, Rates, advance_clock, density_band, pack_pr, pack_vp, raise_error, record_event)
 
 KIND_ASIDE = wp.constant(2)
 SKIN_BROKEN_W = wp.constant(SKIN_BROKEN)
@@ -217,10 +217,7 @@ def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: w
 
 @wp.kernel
 def advance_time(C: Clock):
-    d = C.dt[0]
-    if d > 0.0:
-        C.time[0] = C.time[0] + wp.float64(d)
-        C.step[0] = C.step[0] + 1
+    advance_clock(C)
 
 
 @wp.kernel

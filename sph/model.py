@@ -321,6 +321,25 @@ def record_event(C: Clock, rec: wp.array(dtype=int), rec_pos: wp.array(dtype=wp.
 
 
 @wp.func
+def time_after_step(C: Clock):
+    """The time this step ends at, t + dt (t itself once dt is 0: finished or failed) [s]; what advance_clock will
+    store, for kernels that run after the corrector but before the clock moves (the gauges)."""
+    d = C.dt[0]
+    if d > 0.0:
+        return C.time[0] + wp.float64(d)
+    return C.time[0]
+
+
+@wp.func
+def advance_clock(C: Clock):
+    """End of the step: time += dt, step += 1 (nothing once dt is 0). One thread only."""
+    d = C.dt[0]
+    if d > 0.0:
+        C.time[0] = C.time[0] + wp.float64(d)
+        C.step[0] = C.step[0] + 1
+
+
+@wp.func
 def raise_error(C: Clock, code: int, idx: int, p: wp.vec3):
     """Record the first error only (atomic counter); read by the host once per chunk of steps."""
     record_event(C, C.err, C.err_pos, C.err_time, code, idx, p)

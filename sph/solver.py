@@ -473,7 +473,7 @@ class Solver:
         self._restart_saved_at = self._process_t0
         self._resume_checked = False
         self.rebuild_lists()
-        self.sample_gauges()          # t = 0 sample
+        self.sample_gauges(advance=False)     # t = 0 sample
 
     # ------------------------------------------------------------------ stages (public: benchmarks and tests)
     def refresh_packed(self):
@@ -547,9 +547,13 @@ class Solver:
         wp.launch(_bnd.mdbc_density, self.n, inputs=[m.params, m.materials, m.motion, self.cells.grid, st.particles,
                                                      st.clock, float(dt_fraction)], device=self.device)
 
-    def sample_gauges(self):
-        """Gauges and wave-probe line points in one launch, then the wave probes' surface scan (sph/gauges.py)."""
+    def sample_gauges(self, advance: bool = True):
+        """The end of a step: gauges and wave-probe line points in one launch at the time the step ends, then the
+        wave probes' surface scan, whose one thread also moves the clock (``advance``); without wave probes the
+        clock moves in a kernel of its own (advance_time)."""
         if self.n_gauges + self.n_wave_points == 0:
+            if advance:
+                self.advance_time()
             return
         st, m, wd = self.state, self.model, self._wave_dev
         wp.launch(_gauges.sample_gauges, self.n_gauges + self.n_wave_points,
@@ -559,7 +563,9 @@ class Solver:
         if self.wave.names:
             wp.launch(_gauges.wave_surface, 1, inputs=[m.params, st.clock, len(self.wave.names), wd["start"], wd["z"],
                                                        float(self.case.d_swl), st.wave_frac, st.wave_next,
-                                                       st.wave_buf], device=self.device)
+                                                       st.wave_buf, int(advance)], device=self.device)
+        elif advance:
+            self.advance_time()
 
     def stages(self) -> dict:
         """The stages of a step as callables (name -> fn), for :meth:`profile`."""
@@ -623,8 +629,7 @@ class Solver:
         else:
             self.interact(0)
             self.corrector()
-        self.advance_time()
-        self.sample_gauges()
+        self.sample_gauges()          # and the clock's advance (sample_gauges)
 
     def _sort(self):
         """Reorder all per-particle arrays by cell (device gathers, no host copies)."""
