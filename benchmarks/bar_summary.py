@@ -1,5 +1,6 @@
-"""Summarise a 'bar' call of benchmarks/gpu_session.sh (baseline tree against this tree, same card, same call):
-steps/s of whole captured steps and the main stage times, per tree and dimension, and the ratio new / base.
+"""Summarise a 'bar' or 'trees' call of benchmarks/gpu_session.sh (a baseline tree against other trees, same card,
+same call): steps/s of whole captured steps and the main stage times, per tree and case (2d, 3d, 2p: 2D two-phase),
+and each tree's ratio to base (ratio_<tree>_over_base).
 
     python benchmarks/bar_summary.py benchmarks/results/redesign_bar_h200 --out benchmarks/results/redesign_bar_h200.json
 
@@ -27,6 +28,7 @@ def stage(r: dict, name: str) -> float:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", help="the profile JSONs of one call: {base,new}_{2d,3d}_<rep>.json")
+    ap.add_argument("--trees", default=None, help="tree order, comma-separated (default: base, then by name)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     rows = {}
@@ -39,9 +41,12 @@ def main():
     out = {"device": None, "cases": {}}
     print("| case | tree | particles | steps/s (each rep) | particle-steps/s | interaction us | list build us |")
     print("|---|---|---|---|---|---|---|")
-    for dim in ("2d", "3d"):
+    names = sorted({t for t, _ in rows}, key=lambda t: (t != "base", t))
+    if a.trees:
+        names = a.trees.split(",")
+    for dim in ("2d", "3d", "2p"):
         case = {}
-        for tree in ("base", "new"):
+        for tree in names:
             rs = rows.get((tree, dim), [])
             if not rs:
                 continue
@@ -54,11 +59,13 @@ def main():
             c = case[tree]
             print(f"| {dim} | {tree} | {c['particles']:,} | {' / '.join(f'{v:g}' for v in sps)} | "
                   f"{c['particle_steps_per_s']:.3e} | {c['stage_us'][STAGES[0]]:.1f} | {c['stage_us'][STAGES[1]]:.1f} |")
-        if "base" in case and "new" in case:
-            case["ratio_new_over_base"] = statistics.mean(case["new"]["steps_per_s"]) / statistics.mean(
-                case["base"]["steps_per_s"])
-            print(f"| {dim} | new / base | | {case['ratio_new_over_base']:.3f} | | | |")
-        out["cases"][dim] = case
+        for tree in names:
+            if tree != "base" and "base" in case and tree in case:
+                r = statistics.mean(case[tree]["steps_per_s"]) / statistics.mean(case["base"]["steps_per_s"])
+                case[f"ratio_{tree}_over_base"] = r
+                print(f"| {dim} | {tree} / base | | {r:.3f} | | | |")
+        if case:
+            out["cases"][dim] = case
     with open(a.out, "w") as f:
         json.dump(out, f, indent=1)
 
