@@ -158,15 +158,16 @@ def wall_weight(mat_b: Material, mat_w: Material) -> float:
 
 
 @wp.func
-def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSums, j: int, prj: wp.vec4,
-           vpj: wp.vec4, wall_b: bool,
+def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSums, j: int, wall_b: bool,
            p_a: wp.vec3, v_a: wp.vec3, rho_a: float, inv_rho_a: float, prs_a: float, mat_a: Material,
            phase_a: int, d_coef: float, fluid_a: bool, want_shift: int):
-    """Neighbour j's terms from its packed records prj, vpj (loaded by the caller) (nothing beyond 2h)."""
+    """Load neighbour j's packed records and add its terms (nothing beyond 2h)."""
+    prj = P.pr[j]
     r_ab = p_a - unpack_xyz(prj)
     r2 = wp.dot(r_ab, r_ab)
     if r2 >= 4.0 * prm.h * prm.h or r2 < 1.0e-18:
         return s
+    vpj = P.vp[j]
     rho_b = prj[3]
     v_b = unpack_xyz(vpj)
     out = s
@@ -205,18 +206,12 @@ def neighbour_sums(prm: Params, mats: wp.array(dtype=Material), P: Particles, L:
     n = list_length(L, i)
     k = first
     j, wall = next_entry(prm, L, i, k, n, nf)
-    prj = P.pr[j]
-    vpj = P.vp[j]
-    while k < n:                      # the next entry's index and records are loaded before this one's terms
+    while k < n:                      # the next entry's index is loaded before this one's terms (next_entry)
         jn, walln = next_entry(prm, L, i, k + stride, n, nf)
-        prn = P.pr[jn]
-        vpn = P.vp[jn]
-        s = _visit(prm, mats, P, s, j, prj, vpj, wall != 0, p_a, v_a, rho_a, inv_rho_a, prs_a, mat_a, phase_a, d_coef, fluid_a,
+        s = _visit(prm, mats, P, s, j, wall != 0, p_a, v_a, rho_a, inv_rho_a, prs_a, mat_a, phase_a, d_coef, fluid_a,
                    want_shift)
         j = jn
         wall = walln
-        prj = prn
-        vpj = vpn
         k = k + stride
     return s
 
