@@ -54,16 +54,6 @@ def list_entry(prm: Params, L: Lists, i: int, k: int, n_fluid_i: int):
     return nbr_at(prm, L, i, prm.max_nbr - 1 - (k - n_fluid_i)), 1
 
 
-@wp.func
-def next_entry(prm: Params, L: Lists, i: int, k: int, n: int, n_fluid_i: int):
-    """list_entry(k) when k < n, else (0, 0): a pair loop loads entry k + stride while it adds entry k's terms, so
-    that the index load of one neighbour overlaps the arithmetic of the one before (the order of the sums is
-    unchanged)."""
-    if k < n:
-        return list_entry(prm, L, i, k, n_fluid_i)
-    return 0, 0
-
-
 @wp.kernel
 def build_lists(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, C: Clock):
     """Lists of all particles from the cell list (sph/cells.py), for the positions `pos` (Particles.pos, or the

@@ -43,7 +43,7 @@ import warp as wp
 
 from ..eos import Material, tait_pressure
 from ..model import ERR_AIR_ISOLATED, Clock, Lists, Params, Particles, Rates, raise_error, unpack_xyz
-from ..neighbours import list_length, next_entry
+from ..neighbours import list_entry, list_length
 from .common import density_rate, fold_dt_bound, particle_state
 from ..terms import (cohesion_acc, continuity, continuity_volume, density_diffusion, fourtakas_psi,
                      interface_pressure, interface_velocity, kernel_gradient_factor, kernel_value, molteni_psi,
@@ -203,16 +203,10 @@ def neighbour_sums(prm: Params, mats: wp.array(dtype=Material), P: Particles, L:
     p_a, v_a, rho_a, prs_a, inv_rho_a, mat_a, d_coef, fluid_a = particle_state(prm, mats, P, i)
     s = PairSums()
     nf = L.n_fluid[i]
-    n = list_length(L, i)
-    k = first
-    j, wall = next_entry(prm, L, i, k, n, nf)
-    while k < n:                      # the next entry's index is loaded before this one's terms (next_entry)
-        jn, walln = next_entry(prm, L, i, k + stride, n, nf)
+    for k in range(first, list_length(L, i), stride):
+        j, wall = list_entry(prm, L, i, k, nf)
         s = _visit(prm, mats, P, s, j, wall != 0, p_a, v_a, rho_a, inv_rho_a, prs_a, mat_a, phase_a, d_coef, fluid_a,
                    want_shift)
-        j = jn
-        wall = walln
-        k = k + stride
     return s
 
 

@@ -20,7 +20,7 @@ import warp as wp
 
 from ..eos import Material
 from ..model import Clock, Lists, Params, Particles, Rates, unpack_xyz
-from ..neighbours import list_length, next_entry
+from ..neighbours import list_entry, list_length
 from .common import density_rate, fold_dt_bound, particle_state
 from ..terms import (continuity, density_diffusion, fourtakas_psi, kernel_gradient_factor, molteni_psi,
                      monaghan_viscosity, pressure_gradient, shifting_divergence, shifting_gradient, viscous_mu)
@@ -109,16 +109,10 @@ def neighbour_sums(prm: Params, mats: wp.array(dtype=Material), P: Particles, L:
     p_a, v_a, rho_a, prs_a, inv_rho_a, mat_a, d_coef, fluid_a = particle_state(prm, mats, P, i)
     s = PairSums()
     nf = L.n_fluid[i]
-    n = list_length(L, i)
-    k = first
-    j, wall = next_entry(prm, L, i, k, n, nf)
-    while k < n:                      # the next entry's index is loaded before this one's terms (next_entry)
-        jn, walln = next_entry(prm, L, i, k + stride, n, nf)
+    for k in range(first, list_length(L, i), stride):
+        j, wall = list_entry(prm, L, i, k, nf)
         s = _visit(prm, mats, P, s, j, wall != 0, p_a, v_a, rho_a, inv_rho_a, prs_a, mat_a, d_coef, fluid_a,
                    want_shift)
-        j = jn
-        wall = walln
-        k = k + stride
     return s
 
 
