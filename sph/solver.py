@@ -656,7 +656,7 @@ class Solver:
         print(f"[sph] note: conditional list rebuild not usable in a CUDA graph here ({type(err).__name__}: "
               f"{str(err)[:120]}); using a rebuild every {self.fallback_rebuild_every} steps with an on-device "
               "skin guard", file=sys.stderr)
-        self.rebuild_every = self.fallback_rebuild_every
+        self.rebuild_every = self.configured_rebuild_every = self.fallback_rebuild_every
         k = max(self.rebuild_every, (k // self.rebuild_every) * self.rebuild_every)
         self.rebuild_lists()
         self._capture(k)
@@ -665,7 +665,8 @@ class Solver:
         """Issue nsteps steps (CUDA: replay of a captured graph)."""
         if not (self.device.is_cuda and self.cfg.tuning.steps_per_graph > 0):
             for _ in range(nsteps):
-                if self.relax_at() == self.host_steps:
+                at = self.relax_at()
+                if at is not None and at <= self.host_steps:
                     self.relax_interval()
                 self._step(self.host_steps)
                 self.host_steps += 1
