@@ -853,23 +853,24 @@ class Solver:
         t0w = _time.perf_counter()
         t_sim = self.time_now()
         last_report = -1.0
-        with self.stream_scope():
-            while t_sim < t_target - 1e-12:
-                need = self.steps_before_check(t_target, t_sim)
-                tw = _time.perf_counter()
-                while _time.perf_counter() - tw < self.cfg.control.check_every_s and need > 0:
-                    need -= self.issue_chunk(need)
-                    if not self.device.is_cuda:
-                        break
-                t_sim = self.poll(t_sim, t_target)
-                if progress:
-                    last_report = self.report_progress(t_sim, self.wall_time + _time.perf_counter() - t0w,
-                                                       last_report, t_target)
-                if self.restart_tick(self.wall_time + _time.perf_counter() - t0w):
-                    self.wall_time += _time.perf_counter() - t0w
-                    raise WallLimitReached(self.wall_limit_message(), t_s=self.time_now(), step=self.steps_done())
-        wp.synchronize_device(self.device)
-        self.wall_time += _time.perf_counter() - t0w
+        try:                          # the wall time counts however the loop ends (a blow-up's summary too)
+            with self.stream_scope():
+                while t_sim < t_target - 1e-12:
+                    need = self.steps_before_check(t_target, t_sim)
+                    tw = _time.perf_counter()
+                    while _time.perf_counter() - tw < self.cfg.control.check_every_s and need > 0:
+                        need -= self.issue_chunk(need)
+                        if not self.device.is_cuda:
+                            break
+                    t_sim = self.poll(t_sim, t_target)
+                    if progress:
+                        last_report = self.report_progress(t_sim, self.wall_time + _time.perf_counter() - t0w,
+                                                           last_report, t_target)
+                    if self.restart_tick(self.wall_time + _time.perf_counter() - t0w):
+                        raise WallLimitReached(self.wall_limit_message(), t_s=self.time_now(), step=self.steps_done())
+            wp.synchronize_device(self.device)
+        finally:
+            self.wall_time += _time.perf_counter() - t0w
         self.check_error()
         return self
 

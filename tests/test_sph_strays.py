@@ -56,3 +56,5 @@ def test_many_strays_are_a_blow_up():
                                               r"aside than stray_max_fraction allows .*; particle \d+ at"):
         s.run()
     assert s.set_aside_count() > max(1, int(1e-3 * s.n_fluid))     # all in one step here: counted, then stopped
+    # the time spent counts after a blow-up too (it stayed 0, and the summary's rate read ~1e16 particle-steps/s)
+    assert s.wall_time > 0.0
