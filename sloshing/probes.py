@@ -88,9 +88,17 @@ def git_commit() -> str:
     Read once per process, when this module is imported: an hour-long run that spans a commit or an edit is
     labelled with the code it started from, not with the HEAD at the time it writes its file."""
     import os
+    import re
+    import sys
 
-    if os.environ.get("SLOSHING_GIT_COMMIT"):
-        return os.environ["SLOSHING_GIT_COMMIT"]
+    named = os.environ.get("SLOSHING_GIT_COMMIT")
+    if named:
+        if re.fullmatch(r"[0-9a-f]{7,40}(-dirty)?", named):
+            return named
+        # a value that is no commit (the first bytes of .git/HEAD, "ref: refs/he", labelled two probe files on
+        # 2026-12-24): not written into a file; git is asked instead
+        print(f"sloshing: note: SLOSHING_GIT_COMMIT={named!r} is not a commit id (7-40 hex digits); ignored",
+              file=sys.stderr)
     root = Path(__file__).resolve().parent.parent
     try:
         sha = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, timeout=10)

@@ -320,3 +320,22 @@ def test_git_commit_is_the_one_the_process_started_with(monkeypatch):
     first = probes.git_commit()
     monkeypatch.setenv("SLOSHING_GIT_COMMIT", "f" * 40)
     assert probes.git_commit() == first != "f" * 40
+
+
+def test_git_commit_from_the_environment_must_be_a_commit_id(monkeypatch, capsys):
+    """$SLOSHING_GIT_COMMIT names the commit of a tree without its .git; a value that is no commit id (two probe
+    files once carried 'ref: refs/he', the first bytes of .git/HEAD) is ignored with a note, not written."""
+    from sloshing import probes
+
+    monkeypatch.setenv("SLOSHING_GIT_COMMIT", "ref: refs/he")
+    probes.git_commit.cache_clear()
+    try:
+        got = probes.git_commit()
+        assert got != "ref: refs/he" and "not a commit id" in capsys.readouterr().err
+        monkeypatch.setenv("SLOSHING_GIT_COMMIT", "0123abc" + "-dirty")
+        probes.git_commit.cache_clear()
+        assert probes.git_commit() == "0123abc-dirty"
+    finally:
+        monkeypatch.delenv("SLOSHING_GIT_COMMIT")
+        probes.git_commit.cache_clear()
+        probes.git_commit()
