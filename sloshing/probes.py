@@ -41,7 +41,10 @@ within ``snapshot_spacing_m`` of the mid-plane y = 0 are stored (a side view, as
 from __future__ import annotations
 
 import functools
+import os
+import re
 import subprocess
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -87,10 +90,6 @@ def git_commit() -> str:
     without its .git (``git archive``, e.g. for a GPU machine) names its commit in $SLOSHING_GIT_COMMIT.
     Read once per process, when this module is imported: an hour-long run that spans a commit or an edit is
     labelled with the code it started from, not with the HEAD at the time it writes its file."""
-    import os
-    import re
-    import sys
-
     named = os.environ.get("SLOSHING_GIT_COMMIT")
     if named:
         if re.fullmatch(r"[0-9a-f]{7,40}(-dirty)?", named):

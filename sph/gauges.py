@@ -140,10 +140,9 @@ def wave_lines(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype=i
 @wp.kernel
 def wave_surface(prm: Params, C: Clock, n_lines: int, line_start: wp.array(dtype=int),
                  line_z: wp.array(dtype=float), d_swl: float, wave_frac: wp.array(dtype=float),
-                 wave_next: wp.array(dtype=int), wave_buf: wp.array2d(dtype=float), advance: int):
+                 wave_next: wp.array(dtype=int), wave_buf: wp.array2d(dtype=float)):
     """One thread: for every sample time passed by the current step, each line's highest 0.5 crossing of the
-    water fraction minus d (m), NaN where the line is dry or full (module doc); then, with advance, the end of the
-    step (advance_clock: a single-thread kernel of its own would cost the step one more launch)."""
+    water fraction minus d (m), NaN where the line is dry or full (module doc); then the end of the step
+    (advance_clock: a single-thread kernel of its own would cost the step one more launch)."""
     wave_lines(prm, C, n_lines, line_start, line_z, d_swl, wave_frac, wave_next, wave_buf)
-    if advance != 0:
-        advance_clock(C)
+    advance_clock(C)

@@ -473,7 +473,7 @@ class Solver:
         self._restart_saved_at = self._process_t0
         self._resume_checked = False
         self.rebuild_lists()
-        self.sample_gauges(advance=False)     # t = 0 sample
+        self.sample_gauges()          # t = 0 sample (dt is 0 before the first step: the clock stays at 0)
 
     # ------------------------------------------------------------------ stages (public: benchmarks and tests)
     def refresh_packed(self):
@@ -490,8 +490,9 @@ class Solver:
         wp.launch(_nb.build_lists, self.n, inputs=[self.model.params, self.cells.grid, pos, st.particles, st.lists,
                                                    st.clock], device=self.device)
 
-    def interact(self, want_dt: int):
-        """The scheme's interaction pass: rates (and, with want_dt, the dt reduction) for every particle."""
+    def interact(self, want_dt: int, correct: bool = False):
+        """The scheme's interaction pass: rates (and, with want_dt, the dt reduction) for every particle; with
+        ``correct`` (the second pass, fused_corrector only) the lanes' combine also does the corrector."""
         st, m, k = self.state, self.model, self._kernels
         want_shift = 1 if (self.cfg.physics.shifting and not want_dt) else 0
         base = [m.params, m.materials, st.particles]
@@ -499,8 +500,13 @@ class Solver:
             L = self.lanes
             wp.launch(k["interact_lanes"], self.n * L, inputs=base + [st.lists, L, want_shift, self._lane_part],
                       device=self.device)
-            wp.launch(k["combine_lanes"], self.n, inputs=base + [st.rates, st.clock, L, self._lane_part, want_dt,
-                                                                   want_shift], device=self.device)
+            if correct:
+                wp.launch(k["combine_correct"], self.n, inputs=base + [st.rates, st.clock, L, self._lane_part,
+                                                                         want_shift, m.motion, m.planes, st.lists],
+                          device=self.device)
+            else:
+                wp.launch(k["combine_lanes"], self.n, inputs=base + [st.rates, st.clock, L, self._lane_part, want_dt,
+                                                                       want_shift], device=self.device)
         elif self.lanes > 1:
             wp.launch_tiled(k["interact_tiled"], dim=[self.n], block_dim=self.lanes,
                             inputs=base + [st.lists, st.rates, st.clock, want_dt, want_shift], device=self.device)
@@ -514,17 +520,6 @@ class Solver:
         only: with one thread per particle the sums and the moves would share a kernel, so it stays two)."""
         tu = self.cfg.tuning
         return bool(tu.fuse_corrector) and self.lanes > 1 and tu.lane_sums == "scratch"
-
-    def interact_and_correct(self):
-        """The second interaction pass and the corrector: lane sums, then combine + full step in one kernel."""
-        st, m, k = self.state, self.model, self._kernels
-        want_shift = 1 if self.cfg.physics.shifting else 0
-        L = self.lanes
-        base = [m.params, m.materials, st.particles]
-        wp.launch(k["interact_lanes"], self.n * L, inputs=base + [st.lists, L, want_shift, self._lane_part],
-                  device=self.device)
-        wp.launch(k["combine_correct"], self.n, inputs=base + [st.rates, st.clock, L, self._lane_part, want_shift,
-                                                                 m.motion, m.planes, st.lists], device=self.device)
 
     def predictor(self, check_skin: bool):
         st, m = self.state, self.model
@@ -547,13 +542,12 @@ class Solver:
         wp.launch(_bnd.mdbc_density, self.n, inputs=[m.params, m.materials, m.motion, self.cells.grid, st.particles,
                                                      st.clock, float(dt_fraction)], device=self.device)
 
-    def sample_gauges(self, advance: bool = True):
+    def sample_gauges(self):
         """The end of a step: gauges and wave-probe line points in one launch at the time the step ends, then the
-        wave probes' surface scan, whose one thread also moves the clock (``advance``); without wave probes the
-        clock moves in a kernel of its own (advance_time)."""
+        wave probes' surface scan, whose one thread also moves the clock; without wave probes the clock moves in a
+        kernel of its own (advance_time). The clock moves by dt, which is 0 until the first step."""
         if self.n_gauges + self.n_wave_points == 0:
-            if advance:
-                self.advance_time()
+            self.advance_time()
             return
         st, m, wd = self.state, self.model, self._wave_dev
         wp.launch(_gauges.sample_gauges, self.n_gauges + self.n_wave_points,
@@ -563,8 +557,8 @@ class Solver:
         if self.wave.names:
             wp.launch(_gauges.wave_surface, 1, inputs=[m.params, st.clock, len(self.wave.names), wd["start"], wd["z"],
                                                        float(self.case.d_swl), st.wave_frac, st.wave_next,
-                                                       st.wave_buf, int(advance)], device=self.device)
-        elif advance:
+                                                       st.wave_buf], device=self.device)
+        else:
             self.advance_time()
 
     def stages(self) -> dict:
@@ -580,7 +574,7 @@ class Solver:
         if self.cfg.physics.boundary == "mdbc":
             out["mdbc boundary density"] = lambda: self.boundary_density(0.0)
         if self.fused_corrector:
-            out["second pass + corrector (fused)"] = self.interact_and_correct
+            out["second pass + corrector (fused)"] = lambda: self.interact(0, correct=True)
         else:
             out["corrector"] = self.corrector
         return out
@@ -625,7 +619,7 @@ class Solver:
         if self.cfg.physics.mdbc_corrector:
             self.boundary_density(0.5)
         if self.fused_corrector:
-            self.interact_and_correct()
+            self.interact(0, correct=True)
         else:
             self.interact(0)
             self.corrector()
@@ -671,7 +665,8 @@ class Solver:
                 self._step(self.host_steps)
                 self.host_steps += 1
             return
-        if self.relax_at() is not None and self.relax_at() <= self.host_steps:
+        at = self.relax_at()
+        if at is not None and at <= self.host_steps:
             self.relax_interval()
         k = self.cfg.tuning.steps_per_graph
         if self.rebuild_every is not None and k % self.rebuild_every != 0:
@@ -705,8 +700,9 @@ class Solver:
                     # nothing has run, so recapture with fixed-interval rebuilds.
                     self._fallback_capture(k, e)
         reps = max(1, nsteps // self._graph_steps) if nsteps > 0 else 0
-        if self.relax_at() is not None and self.relax_at() > self.host_steps:   # stop at the relaxation step
-            reps = min(reps, max(1, (self.relax_at() - self.host_steps) // self._graph_steps))
+        at = self.relax_at()
+        if at is not None and at > self.host_steps:   # stop at the relaxation step
+            reps = min(reps, max(1, (at - self.host_steps) // self._graph_steps))
         for _ in range(reps):
             wp.capture_launch(self._graph)
             self.host_steps += self._graph_steps
