@@ -309,11 +309,25 @@ def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 3.5e8, 
     return _save(fig, path)
 
 
+def off_scale_limit(offsets: np.ndarray, factor: float = 10.0) -> float | None:
+    """Half-width of a bar panel's axis that keeps every bar readable, or None when all fit: ``factor`` times the
+    median |offset| of the bars from the panel's reference (the runs beyond it are drawn clipped, their values
+    written at the bar's end)."""
+    a = np.abs(np.asarray(offsets, float))
+    a = a[np.isfinite(a)]
+    if a.size < 3:
+        return None
+    m = float(np.median(a))
+    return factor * m if m > 0 and a.max() > factor * m else None
+
+
 def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     """One factor at a time (:func:`sloshing.factors.table`): per run, a bar of its mean-peak error
     (% of the reference), its mean error (Pa), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
     line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
-    Labels: what each run changes from the base, and its work (particle-steps) relative to the base's."""
+    Labels: what each run changes from the base, and its work (particle-steps) relative to the base's. A bar more
+    than ten times the panel's median offset is drawn clipped at that limit with its value written on it
+    (:func:`off_scale_limit`), so that the other runs stay readable."""
     t = table.reset_index(drop=True)
     labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["work_ratio"])]
     y = np.arange(len(t))[::-1]
@@ -335,7 +349,17 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
             if np.isfinite(ra):
                 ax.axvline(ra, color="k", lw=1.0, ls=":", label="reference (VOF alpha ≥ 0.5)")
             ax.legend(fontsize=7, loc="lower right")
-        ax.barh(y, np.nan_to_num(v), color=colours, height=0.6)
+        shown = np.nan_to_num(v)
+        cap = off_scale_limit(shown - ref)
+        if cap is not None:                  # one wild run (e.g. a spike-ridden mean peak) would flatten the rest
+            lo, hi = ref - cap, ref + cap
+            for k in np.flatnonzero(np.abs(shown - ref) > cap):
+                end = hi if shown[k] > ref else lo
+                ax.annotate(f"{shown[k]:.3g} ▸" if shown[k] > ref else f"◂ {shown[k]:.3g}", (end, y[k]),
+                            ha="right" if shown[k] > ref else "left", va="center", fontsize=7, color="w",
+                            fontweight="bold")
+            shown = np.clip(shown, lo, hi)
+        ax.barh(y, shown, color=colours, height=0.6)
         ax.axvline(v[0], color="0.45", ls="--", lw=0.8)
         ax.axvline(0, color="k", lw=0.6)
         ax.set_title(title, fontsize=9)

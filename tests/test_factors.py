@@ -158,3 +158,37 @@ def test_factor_table_and_figure_through_the_workflow_into_the_report(tmp_path):
     assert (tmp_path / "results" / "x" / "figures" / "c-factors.png").is_file()
     html = (tmp_path / "reports" / "x.html").read_text()
     assert "One change at a time from <code>base</code> at P1" in html
+
+
+def test_factor_figure_clips_a_wild_bar_and_writes_its_value(tmp_path):
+    """A run whose mean peak is 38x the reference's (gap-fine's mDBC run at 1.6 mm: spikes) would shrink every
+    other bar of its panel to a line: it is drawn clipped at ten times the panel's median offset, its value
+    written on it; a panel without such a run is left as it is."""
+    from sloshing import plots as _plots
+
+    assert _plots.off_scale_limit(np.array([-0.40, -0.09, 0.005, 0.006, 38.0])) == pytest.approx(0.9)
+    assert _plots.off_scale_limit(np.array([0.18, 0.09, 0.04, 0.06])) is None
+    t = pd.DataFrame({"comparison": "sway", "probe": "P1", "run": ["base", "a", "b", "mdbc"],
+                      "change": ["(base)", "a", "b", "boundary mdbc"], "work_ratio": 1.0,
+                      "mean_peak_rel_error": [-0.40, -0.09, 0.005, 38.0], "mean_error_pa": [-42.0, -28.0, -38.0, -46.0],
+                      "lag_s": [0.18, 0.09, 0.04, 0.18], "wet_fraction": [0.54, 0.55, 0.43, 0.54],
+                      "reference_wet_fraction": 0.46, "reference_alpha_wet_fraction": 0.48})
+    import matplotlib.pyplot as plt
+
+    seen = {}
+    real_save = _plots._save
+
+    def keep(fig, path):
+        seen["axes"] = fig.axes
+        return real_save(fig, path)
+
+    _plots._save = keep
+    try:
+        _plots.factor_effects(t, tmp_path / "f.png")
+    finally:
+        _plots._save = real_save
+    peak = seen["axes"][0]
+    assert max(p.get_width() for p in peak.patches) == pytest.approx(100 * 10 * np.median([0.40, 0.09, 0.005, 38.0]))
+    assert any("3.8e+03" in a.get_text() for a in peak.texts)
+    assert not seen["axes"][2].texts                    # the lag panel has no wild bar
+    plt.close("all")
