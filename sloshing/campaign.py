@@ -148,6 +148,7 @@ def run_row(ds: xr.Dataset) -> dict:
         "wall_per_simulated_s": float(a["wall_time_s"]) / sim if sim > 0 else float("nan"),
         "device": a["device"],
         "git_commit": a["git_commit"],
+        "batch_runs": int(a.get("batch_runs", 1)),    # > 1: wall_time_s is a shared batch's (sph.batch)
     }
 
 

@@ -116,7 +116,8 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
     ``table``: :func:`sloshing.speed_error.table` (RMSE and |mean-peak error|, the reference's
     GCI_fine band on the mean-peak panels, Pareto flags, the reference's own cost as a dotted
     line); the older ``campaign.speed_vs_error`` table (candidates, RMSE only) draws its RMSE
-    panels. Marker: square SPH, circle interFoam; colour: GPU red, CPU blue; ringed and joined
+    panels. Marker: square SPH, circle interFoam, hollow for a run of a batch (``batch_runs`` > 1: the batch's
+    wall time, not the run's own; not on the front); colour: GPU red, CPU blue; ringed and joined
     by a step line: the Pareto front (``sloshing.speed_error.pareto_front``). ``probes``: the
     gauges (default: those in the table, sorted).
     """
@@ -146,8 +147,10 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
             cand = g[(g["role"] == "candidate") & np.isfinite(g[err]) & (g["wall_time_s"] > 0)]
             for _, r in cand.iterrows():
                 sph = "sph" in str(r.get("engine", r.get("solver", ""))).lower()
+                c = colour.get(r.get("device_kind", "CPU"), "C7")
+                shared = float(r.get("batch_runs", 1) or 1) > 1      # the batch's wall time: hollow
                 ax.scatter(r["wall_time_s"], r[err], marker="s" if sph else "o", s=36, zorder=3,
-                           color=colour.get(r.get("device_kind", "CPU"), "C7"))
+                           facecolors="none" if shared else c, edgecolors=c, lw=1.2)
                 label = str(r["run"]).removeprefix(f"{comp}-")
                 ax.annotate(label, (r["wall_time_s"], r[err]), fontsize=6, xytext=(3, 3), textcoords="offset points")
             flag = f"pareto_{err}"
@@ -193,10 +196,11 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
     handles = [Line2D([], [], marker="s", ls="", color="C3", label="SPH, GPU"),
                Line2D([], [], marker="s", ls="", color="C0", label="SPH, CPU"),
                Line2D([], [], marker="o", ls="", color="C0", label="interFoam, CPU"),
+               Line2D([], [], marker="s", ls="", mfc="none", mec="C3", label="in a batch (its wall time, shared; off the front)"),
                Line2D([], [], marker="o", ls="", mfc="none", mec="k", ms=10, label="Pareto front"),
                Line2D([], [], ls=":", color="0.4", label="reference's wall time"),
                Patch(color="0.85", label="reference's mesh uncertainty (U: GCI_fine or the oscillation half-range, mean peak)")]
-    fig.legend(handles=handles, loc="lower center", ncol=6, fontsize=7, bbox_to_anchor=(0.5, -0.01))
+    fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=7, bbox_to_anchor=(0.5, -0.01))
     fig.tight_layout(rect=(0, 0.04, 1, 1))
     return _save(fig, path)
 

@@ -46,7 +46,7 @@ _KEEP = ("comparison", "run", "role", "engine", "solver", "dim", "resolution_m",
          "probe", "wall_time_s", "wall_per_simulated_s", "rmse_pa", "lag_s", "lag_corrected_rmse_pa", "mean_peak_pa",
          "mean_peak_reference_pa", "mean_peak_error_pa", "mean_peak_abs_error_pa", "mean_peak_rel_error",
          "ref_mean_peak_u_pa", "mean_peak_within_ref_u", "pareto_rmse_pa", "pareto_mean_peak_abs_error_pa",
-         "pareto_lag_corrected_rmse_pa")
+         "pareto_lag_corrected_rmse_pa", "batch_runs")
 
 
 def pareto_front(cost, error) -> np.ndarray:
@@ -123,9 +123,12 @@ def table(metrics_tables, gci_tables: dict | None = None, probes=("P1", "P2")) -
         g.loc[has, "mean_peak_within_ref_u"] = g.loc[has, "mean_peak_abs_error_pa"] <= g.loc[has, "ref_mean_peak_u_pa"]
         if "lag_corrected_rmse_pa" in g:
             g.loc[g["role"] == "reference", "lag_corrected_rmse_pa"] = 0.0
+        # a run of a batch (sph.batch, probe attribute batch_runs > 1) carries the batch's wall time, shared with
+        # the others: not its own cost, so it takes no part in the front
+        solo = g["batch_runs"].fillna(1).le(1) if "batch_runs" in g else pd.Series(True, index=g.index)
         for err in [e for e in ERRORS if e in g]:
             flag = np.zeros(len(g), dtype=bool)
-            for _, h in g[g["role"] == "candidate"].groupby("probe"):
+            for _, h in g[(g["role"] == "candidate") & solo].groupby("probe"):
                 pos = g.index.get_indexer(h.index)
                 flag[pos] = pareto_front(h["wall_time_s"], h[err])
             g[f"pareto_{err}"] = flag

@@ -136,3 +136,16 @@ def test_lag_columns_are_carried_drawn_and_given_a_front(tmp_path):
     assert set(p1[p1.pareto_lag_corrected_rmse_pa].index) == {"sph-fast", "sph-slow"}
     assert "pareto_lag_corrected_rmse_pa" not in speed_error.table([df]).columns
     assert plots.speed_vs_error(tab, tmp_path / "lag.png").is_file()
+
+
+def test_a_batched_run_keeps_its_shared_wall_time_but_leaves_the_front(tmp_path):
+    """sph.batch writes the batch's elapsed time into each run's wall_time_s (attribute batch_runs = N): not that
+    run's own cost. The table carries batch_runs and keeps such runs out of the Pareto front."""
+    df = _campaign_table(tmp_path)
+    assert (df["batch_runs"] == 1).all()                       # the files carry no batch_runs: one run each
+    batched = df.assign(batch_runs=np.where(df.run == "sph-fast", 10, 1))
+    p1 = speed_error.table([batched]).query("probe == 'P1'").set_index("run")
+    assert p1.loc["sph-fast", "batch_runs"] == 10 and p1.loc["sph-fast", "wall_time_s"] == 20.0
+    # without sph-fast (20 s, peak -20): of-coarse (60 s, RMSE 4) is the front alone
+    assert set(p1[p1.pareto_rmse_pa].index) == {"of-coarse"}
+    assert plots.speed_vs_error(speed_error.table([batched]), tmp_path / "b.png").is_file()
