@@ -18,6 +18,7 @@ import xarray as xr
 import yaml
 
 from sloshing import metrics, motion, outputs, probes, scene
+from sloshing.factors import artificial_viscosity_m2_s
 
 log = logging.getLogger(__name__)
 
@@ -149,6 +150,7 @@ def run_row(ds: xr.Dataset) -> dict:
         "device": a["device"],
         "git_commit": a["git_commit"],
         "batch_runs": int(a.get("batch_runs", 1)),    # > 1: wall_time_s is a shared batch's (sph.batch)
+        "artificial_viscosity_m2_s": artificial_viscosity_m2_s(a),
     }
 
 

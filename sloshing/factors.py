@@ -20,7 +20,9 @@ runs' specs only (nothing typed in):
   (``reference_wet_fraction``, and ``reference_alpha_wet_fraction`` by the VOF fraction where present);
 * ``rmse_pa``, ``lag_corrected_rmse_pa`` and ``wall_time_s`` with ``cost_ratio`` = wall time / base's, and
   the load-independent work, ``particle_steps`` = steps x particles (elements), with ``work_ratio`` = that /
-  base's (wall times on a shared CPU move with the load; the work does not).
+  base's (wall times on a shared CPU move with the load; the work does not);
+* ``artificial_viscosity_m2_s``: the kinematic viscosity an SPH run's artificial viscosity amounts to
+  (:func:`artificial_viscosity_m2_s`), which alpha, the sound speed and the resolution all set.
 
 The effects are measured at the base's operating point: they add up only where the factors do not
 interact, which this table does not test (a factorial design would).
@@ -33,7 +35,20 @@ import math
 import numpy as np
 import pandas as pd
 
-__all__ = ["change_label", "table", "check_base"]
+__all__ = ["change_label", "table", "check_base", "artificial_viscosity_m2_s"]
+
+
+def artificial_viscosity_m2_s(attrs: dict) -> float:
+    """The kinematic viscosity that an SPH run's Monaghan artificial viscosity is equivalent to [m^2/s]:
+    nu = alpha h c0 / (2 (d + 2)), i.e. alpha h c0 / 8 in 2D and / 10 in 3D (Monaghan 2005, Rep. Prog. Phys.
+    68, 1703, doi:10.1088/0034-4885/68/8/R01, Sec. 5.2), from the probe file's attributes ``visc_alpha``,
+    ``smoothing_length_m``, ``sound_speed_m_s`` and ``dim``; NaN for a file without them (interFoam's). Water's
+    own is 1e-6 m^2/s."""
+    try:
+        a, h, c, d = (float(attrs[k]) for k in ("visc_alpha", "smoothing_length_m", "sound_speed_m_s", "dim"))
+    except (KeyError, TypeError, ValueError):
+        return float("nan")
+    return a * h * c / (2.0 * (d + 2.0))
 
 # options that mean "the same as the base's own value" when null (sph RunConfig: the two-phase overrides
 # fall back to the physics coefh / coefsound): shown only if not null
@@ -124,6 +139,7 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
             "lag_corrected_rmse_pa": float(r.get("lag_corrected_rmse_pa", np.nan)),
             "wall_time_s": float(r["wall_time_s"]), "device": r["device"],
             "particle_steps": float(r["n_steps"]) * float(r["n_elements"]),
+            "artificial_viscosity_m2_s": float(r.get("artificial_viscosity_m2_s", np.nan)),
         }
         for c in wave_cols:
             row[c] = float(r[c])

@@ -327,7 +327,8 @@ def off_scale_limit(offsets: np.ndarray, factor: float = 10.0) -> float | None:
 
 def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     """One factor at a time (:func:`sloshing.factors.table`): per run, a bar of its mean-peak error
-    (% of the reference), its mean error (Pa), its lag (ms) and its wet fraction at the gauge, the base's value as a dashed
+    (% of the reference), its mean error (Pa), its lag (ms) and its wet fraction at the gauge (and, for SPH runs, the
+    kinematic viscosity its artificial viscosity amounts to, log scale), the base's value as a dashed
     line and the reference's wet fraction (by pressure; by the VOF fraction dotted) on the third panel.
     Labels: what each run changes from the base, and its work (particle-steps) relative to the base's. A bar more
     than ten times the panel's median offset is drawn clipped at that limit with its value written on it
@@ -335,7 +336,9 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     t = table.reset_index(drop=True)
     labels = [f"{c}  (×{r:.2g})" for c, r in zip(t["change"], t["work_ratio"])]
     y = np.arange(len(t))[::-1]
-    fig, axes = plt.subplots(1, 4, figsize=(15, 0.42 * len(t) + 1.6), sharey=True)
+    nu = t["artificial_viscosity_m2_s"].to_numpy(float) if "artificial_viscosity_m2_s" in t else np.full(len(t), np.nan)
+    with_nu = bool(np.isfinite(nu).any() and (nu[np.isfinite(nu)] > 0).any())
+    fig, axes = plt.subplots(1, 4 + with_nu, figsize=(15 + 3.2 * with_nu, 0.42 * len(t) + 1.6), sharey=True)
     panels = [("mean_peak_rel_error", 100.0, "mean-peak error (% of reference)"),
               ("mean_error_pa", 1.0, "mean error (Pa)"),
               ("lag_s", 1e3, "lag (ms, + = late)"),
@@ -369,6 +372,15 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
         ax.set_title(title, fontsize=9)
         ax.tick_params(labelsize=7)
         ax.grid(axis="x", alpha=0.3)
+    if with_nu:                              # what alpha, c0 and h add up to (sloshing.factors.artificial_viscosity_m2_s)
+        ax = axes[4]
+        ax.barh(y, np.where(np.isfinite(nu), nu, 0.0), color="0.55", height=0.6)
+        ax.set_xscale("log")
+        ax.axvline(1e-6, color="C0", lw=1.0, ls=":", label="water, 1e-6")
+        ax.set_title("artificial viscosity αhc₀/(2(d+2)) (m²/s)", fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(axis="x", alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="lower right")
     axes[0].set_yticks(y, labels, fontsize=7)
     g = t["probe"].iloc[0]
     fig.suptitle(f"{t['comparison'].iloc[0]}: one change at a time from the base at {g} (green: closer to the "

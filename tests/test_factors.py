@@ -192,3 +192,14 @@ def test_factor_figure_clips_a_wild_bar_and_writes_its_value(tmp_path):
     assert any("3.8e+03" in a.get_text() for a in peak.texts)
     assert not seen["axes"][2].texts                    # the lag panel has no wild bar
     plt.close("all")
+
+
+def test_artificial_viscosity_is_monaghans_equivalent_kinematic_viscosity():
+    """nu = alpha h c0 / 8 in 2D, / 10 in 3D (Monaghan 2005, Sec. 5.2): the paper's alpha 0.07 at dp 1.6 mm
+    (h = 1.2 sqrt(2) 1.6 mm) and c0 = 60 sqrt(g 0.0525) is ~1e-3 m^2/s, a thousand times water's."""
+    h, c = 1.2 * np.sqrt(2.0) * 1.6e-3, 60.0 * np.sqrt(9.81 * 0.0525)
+    nu = factors.artificial_viscosity_m2_s({"visc_alpha": 0.07, "smoothing_length_m": h, "sound_speed_m_s": c, "dim": 2})
+    assert nu == pytest.approx(0.07 * h * c / 8.0, rel=1e-12) and 9e-4 < nu < 1.1e-3
+    nu3 = factors.artificial_viscosity_m2_s({"visc_alpha": 0.07, "smoothing_length_m": h, "sound_speed_m_s": c, "dim": 3})
+    assert nu3 == pytest.approx(0.07 * h * c / 10.0, rel=1e-12)
+    assert np.isnan(factors.artificial_viscosity_m2_s({"solver": "interFoam", "dim": 2}))
