@@ -7,6 +7,7 @@
 ``python -m sloshing plot <a.nc> [<b.nc> ...] --out fig.png [--names A B] [--reference A] [--window S E]
 [--xlim S E] [--probes P1 P2]``  pressure (and wave-probe) histories of probe files, overlaid
 ``python -m sloshing speed-error <comparison.csv> [...] --out fig.png [--table t.csv]``  wall time against error
+``python -m sloshing viscosity <factors.csv> --out fig.png``  a factor table's errors against each SPH run's artificial viscosity
 """
 
 from __future__ import annotations
@@ -153,6 +154,28 @@ def speed_error_figure(metrics_csvs: list[str], out: str, table_out: str | None 
     print(f"wrote {out} and {table_out}")
 
 
+def viscosity_figure(table_csv: str, out: str) -> None:
+    """``python -m sloshing viscosity``: a factor table's errors against each SPH run's artificial viscosity
+    (sloshing.plots.viscosity_effects); the figure is written whole or not at all."""
+    from pathlib import Path
+
+    import pandas as pd
+
+    from sloshing import outputs, plots
+
+    if Path(out).suffix.lower() != ".png":
+        raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
+    if not Path(table_csv).is_file():
+        raise FileNotFoundError(f"no factor table {table_csv}")
+    t = pd.read_csv(table_csv)
+    if "artificial_viscosity_m2_s" not in t:
+        raise ValueError(f"{table_csv}: no column artificial_viscosity_m2_s (a factor table written before it existed: "
+                         "run rule factors again)")
+    outputs.check_target(out)
+    plots.viscosity_effects(t, out)
+    print(f"wrote {out}")
+
+
 def stability(probe_files: list[str], out: str | None) -> None:
     """The stability table (sloshing.status.gather) of the runs whose probe files are given, each named by its
     own status record; to ``out`` (CSV, written whole or not at all) or printed."""
@@ -249,6 +272,10 @@ def main(argv: list[str] | None = None) -> int:
     e.add_argument("metrics", nargs="+", help="comparison CSVs (results/<campaign>/metrics/<comparison>.csv)")
     e.add_argument("--out", required=True, help="figure (PNG)")
     e.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+    v = sub.add_parser("viscosity", help="error against the artificial viscosity's kinematic viscosity, from a factor "
+                                         "table (rule factors' results/<campaign>/factors/<comparison>.csv)")
+    v.add_argument("table", help="factor table (CSV)")
+    v.add_argument("--out", required=True, help="figure (PNG)")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
                                          "probe files (rule stability's, for a subset of a campaign)")
     b.add_argument("probes", nargs="+", help="probe files (results/<campaign>/<solver>/<run>/probes.nc)")
@@ -291,6 +318,8 @@ def main(argv: list[str] | None = None) -> int:
             regrade(args.table, args.out)
         elif args.cmd == "speed-error":
             speed_error_figure(args.metrics, args.out, args.table)
+        elif args.cmd == "viscosity":
+            viscosity_figure(args.table, args.out)
         elif args.cmd == "metrics":
             from sloshing import campaign, probes
 

@@ -389,6 +389,50 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     return _save(fig, path)
 
 
+def viscosity_effects(table: pd.DataFrame, path: str | Path) -> Path:
+    """Error at the gauge against the kinematic viscosity that each SPH run's artificial viscosity amounts to
+    (``artificial_viscosity_m2_s`` of :func:`sloshing.factors.table`; log scale): the gauge's lag, the wave
+    probes' elevation lags and the mean-peak error, one point per run, labelled with its change from the base.
+    Runs whose change is not to alpha, c0 or dp (gauge offset, walls, air, delta-SPH form) are hollow: they
+    share the base's viscosity and show what else moves the error. A point beyond three times a panel's median
+    offset from zero is drawn at that limit with its value (:func:`off_scale_limit`)."""
+    t = table[np.isfinite(table["artificial_viscosity_m2_s"].astype(float))].reset_index(drop=True)
+    if t.empty:
+        raise ValueError("no run of the table has an artificial viscosity (SPH runs' probe attributes)")
+    waves = [c for c in t.columns if c.startswith("elevation_lag_") and c.endswith("_s") and t[c].notna().any()]
+    panels = ([("lag_s", 1e3, f"{t['probe'].iloc[0]} lag (ms, + = late)")]
+              + [(c, 1e3, f"{c.removeprefix('elevation_lag_').removesuffix('_s')} elevation lag (ms)") for c in waves]
+              + [("mean_peak_rel_error", 100.0, f"{t['probe'].iloc[0]} mean-peak error (% of reference)")])
+    viscous = ("coefsound", "visc_alpha", "dp ")
+    own = [c == "(base)" or all(part.strip().startswith(viscous) for part in str(c).split(","))
+           for c in t["change"]]
+    nu = t["artificial_viscosity_m2_s"].to_numpy(float)
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.4 * len(panels), 3.8), squeeze=False)
+    for ax, (col, scale, title) in zip(axes[0], panels):
+        v = t[col].to_numpy(float) * scale
+        cap = off_scale_limit(v, factor=3.0)
+        shown = np.clip(v, -cap, cap) if cap is not None else v
+        for k in range(len(t)):
+            if not np.isfinite(v[k]):
+                continue
+            c = "C3" if own[k] else "0.4"
+            ax.scatter(nu[k], shown[k], s=40, zorder=3, facecolors=c if own[k] else "none", edgecolors=c)
+            txt = "base" if t["change"].iloc[k] == "(base)" else str(t["change"].iloc[k])
+            if cap is not None and abs(v[k]) > cap:
+                txt += f" ({v[k]:.3g}, off scale)"
+            ax.annotate(txt, (nu[k], shown[k]), fontsize=6, xytext=(4, 2), textcoords="offset points")
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_xscale("log")
+        ax.set_xlabel("artificial viscosity αhc₀/(2(d+2)) (m²/s)", fontsize=8)
+        ax.set_title(title, fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle(f"{t['comparison'].iloc[0]}: error against the artificial viscosity (filled: runs that change α, c₀ "
+                 "or dp; hollow: other changes, at the base's viscosity)", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
 
 

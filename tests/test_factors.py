@@ -203,3 +203,23 @@ def test_artificial_viscosity_is_monaghans_equivalent_kinematic_viscosity():
     nu3 = factors.artificial_viscosity_m2_s({"visc_alpha": 0.07, "smoothing_length_m": h, "sound_speed_m_s": c, "dim": 3})
     assert nu3 == pytest.approx(0.07 * h * c / 10.0, rel=1e-12)
     assert np.isnan(factors.artificial_viscosity_m2_s({"solver": "interFoam", "dim": 2}))
+
+
+def test_viscosity_figure_from_a_factor_table(tmp_path):
+    """``python -m sloshing viscosity``: one point per SPH run at its artificial viscosity; a table without the
+    column (written before it existed) is refused in one line, and nothing is written."""
+    t = pd.DataFrame({"comparison": "sway", "probe": "P1", "run": ["base", "cs20", "a", "off"],
+                      "change": ["(base)", "coefsound 60 -> 20", "visc_alpha 0.01", "gauge_offset_h 1"],
+                      "artificial_viscosity_m2_s": [1.0e-3, 3.4e-4, 1.5e-4, 1.0e-3],
+                      "lag_s": [0.184, 0.090, 0.061, 0.153], "elevation_lag_W1_s": [0.14, 0.071, 0.042, 0.14],
+                      "mean_peak_rel_error": [-0.40, -0.09, 0.006, -0.67]})
+    good, old = tmp_path / "f.csv", tmp_path / "old.csv"
+    t.to_csv(good, index=False)
+    t.drop(columns=["artificial_viscosity_m2_s"]).to_csv(old, index=False)
+    cli = [sys.executable, "-m", "sloshing", "viscosity"]
+    r = subprocess.run(cli + [str(good), "--out", str(tmp_path / "v.png")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "v.png").stat().st_size > 10_000
+    r = subprocess.run(cli + [str(old), "--out", str(tmp_path / "w.png")], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode != 0 and "no column artificial_viscosity_m2_s" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "w.png").exists()
