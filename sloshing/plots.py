@@ -314,9 +314,9 @@ def throughput(table: pd.DataFrame, path: str | Path, target_3d: float = 3.5e8, 
 
 
 def off_scale_limit(offsets: np.ndarray, factor: float = 10.0) -> float | None:
-    """Half-width of a bar panel's axis that keeps every bar readable, or None when all fit: ``factor`` times the
-    median |offset| of the bars from the panel's reference (the runs beyond it are drawn clipped, their values
-    written at the bar's end)."""
+    """Half-width of a panel's value axis that keeps every run readable, or None when all fit: ``factor`` times the
+    median |offset| of the runs from the panel's reference (the runs beyond it are drawn clipped at it, their
+    values written beside them)."""
     a = np.abs(np.asarray(offsets, float))
     a = a[np.isfinite(a)]
     if a.size < 3:
