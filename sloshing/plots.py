@@ -389,16 +389,25 @@ def factor_effects(table: pd.DataFrame, path: str | Path) -> Path:
     return _save(fig, path)
 
 
-def viscosity_effects(table: pd.DataFrame, path: str | Path) -> Path:
+def viscosity_effects(table: pd.DataFrame, path: str | Path, empty_ok: bool = False) -> Path:
     """Error at the gauge against the kinematic viscosity that each SPH run's artificial viscosity amounts to
     (``artificial_viscosity_m2_s`` of :func:`sloshing.factors.table`; log scale): the gauge's lag, the wave
     probes' elevation lags and the mean-peak error, one point per run, labelled with its change from the base.
     Runs whose change is not to alpha, c0 or dp (gauge offset, walls, air, delta-SPH form) are hollow: they
     share the base's viscosity and show what else moves the error. A point beyond three times a panel's median
-    offset from zero is drawn at that limit with its value (:func:`off_scale_limit`)."""
-    t = table[np.isfinite(table["artificial_viscosity_m2_s"].astype(float))].reset_index(drop=True)
+    offset from zero is drawn at that limit with its value (:func:`off_scale_limit`). A table without an SPH
+    run raises ValueError, or with ``empty_ok`` draws a panel that says so (the workflow's rule, whatever the
+    base's engine)."""
+    nu_col = table["artificial_viscosity_m2_s"] if "artificial_viscosity_m2_s" in table else pd.Series(np.nan, index=table.index)
+    t = table[np.isfinite(nu_col.astype(float))].reset_index(drop=True)
     if t.empty:
-        raise ValueError("no run of the table has an artificial viscosity (SPH runs' probe attributes)")
+        if not empty_ok:
+            raise ValueError("no run of the table has an artificial viscosity (SPH runs' probe attributes)")
+        fig, ax = plt.subplots(figsize=(6, 2))
+        ax.text(0.5, 0.5, "no SPH run in this comparison: no artificial viscosity to draw", ha="center",
+                transform=ax.transAxes)
+        ax.set_axis_off()
+        return _save(fig, path)
     waves = [c for c in t.columns if c.startswith("elevation_lag_") and c.endswith("_s") and t[c].notna().any()]
     panels = ([("lag_s", 1e3, f"{t['probe'].iloc[0]} lag (ms, + = late)")]
               + [(c, 1e3, f"{c.removeprefix('elevation_lag_').removesuffix('_s')} elevation lag (ms)") for c in waves]

@@ -111,11 +111,12 @@ def stability_section(t: pd.DataFrame) -> str:
 FACTOR_COLUMNS = ("run", "change", "mean_peak_pa", "mean_peak_rel_error", "d_mean_peak_rel_error", "gap_closed",
                   "mean_pa", "mean_error_pa", "lag_s", "d_lag_s", "wet_fraction", "d_wet_fraction", "reference_wet_fraction",
                   "reference_alpha_wet_fraction", "rmse_pa", "lag_corrected_rmse_pa", "wall_time_s", "cost_ratio",
-                  "work_ratio")
+                  "work_ratio", "artificial_viscosity_m2_s")
 
 
-def factors_section(t: pd.DataFrame, figure: str) -> str:
-    """The one-factor-at-a-time table and figure of a comparison (sloshing.factors)."""
+def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None) -> str:
+    """The one-factor-at-a-time table and figure of a comparison (sloshing.factors), and its errors against the
+    SPH runs' artificial viscosity (``viscosity``, sloshing.plots.viscosity_effects) where given."""
     g = html.escape(str(t["probe"].iloc[0]))
     base = t.iloc[0]
     return "".join([
@@ -128,7 +129,11 @@ def factors_section(t: pd.DataFrame, figure: str) -> str:
         f"the gauge is under water by its total pressure (≥ ρ<sub>w</sub>g × {1e3 * _metrics.WET_DEPTH_M:g} mm), the "
         "reference's also by its VOF fraction (α ≥ 0.5). Effects are measured at the base's operating point and add "
         "up only where the factors do not interact (sloshing/factors.py).</p>",
-        _img(figure), _table(t[[c for c in FACTOR_COLUMNS if c in t.columns]])])
+        _img(figure),
+        (_img(viscosity) + '<p class="note">The same runs against the kinematic viscosity that each SPH run\'s '
+         "artificial viscosity amounts to, α h c<sub>0</sub> / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703): "
+         "α, the sound speed and the resolution all set it.</p>") if viscosity else "",
+        _table(t[[c for c in FACTOR_COLUMNS if c in t.columns]])])
 
 
 def checks(metrics: pd.DataFrame) -> pd.DataFrame:
@@ -347,7 +352,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                       "alpha.water with its 0.5 contour; the paper's Fig. 11 shows the same instants of the 25 % "
                       "roll (experiment, two- and single-phase SPH).</p>", _img(surfaces[comp["name"]])]
         if comp["name"] in by_factors:
-            parts += [factors_section(pd.read_csv(by_factors[comp["name"]]["table"]), by_factors[comp["name"]]["figure"])]
+            f = by_factors[comp["name"]]
+            parts += [factors_section(pd.read_csv(f["table"]), f["figure"], f.get("viscosity"))]
         sname, _ = band_series(campaign, comp)
         if sname in by_series:
             shown.add(sname)

@@ -223,3 +223,24 @@ def test_viscosity_figure_from_a_factor_table(tmp_path):
     r = subprocess.run(cli + [str(old), "--out", str(tmp_path / "w.png")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode != 0 and "no column artificial_viscosity_m2_s" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "w.png").exists()
+
+
+def test_report_factor_section_carries_the_viscosity_figure(tmp_path):
+    """The report's factor section shows the factor figure, then (where the rule made one) the errors against the
+    artificial viscosity with its formula, then the table with the viscosity column."""
+    from sloshing import report
+
+    t = pd.DataFrame({"comparison": "sway", "probe": "P1", "run": ["base", "a"], "change": ["(base)", "visc_alpha 0.01"],
+                      "mean_peak_rel_error": [-0.4, 0.006], "reference_mean_peak_pa": 317.5, "lag_s": [0.184, 0.061],
+                      "elevation_lag_W1_s": [0.14, 0.042], "artificial_viscosity_m2_s": [1.0e-3, 1.5e-4],
+                      "work_ratio": 1.0, "mean_error_pa": [-42.0, -38.0], "wet_fraction": [0.54, 0.43],
+                      "reference_wet_fraction": 0.46, "reference_alpha_wet_fraction": 0.48})
+    plots.factor_effects(t, tmp_path / "f.png")
+    plots.viscosity_effects(t, tmp_path / "v.png")
+    html = report.factors_section(t, str(tmp_path / "f.png"), str(tmp_path / "v.png"))
+    assert html.count("<img") == 2 and "Monaghan 2005" in html and "artificial_viscosity_m2_s" in html
+    assert report.factors_section(t, str(tmp_path / "f.png")).count("<img") == 1
+    # the rule's figure for a comparison without SPH runs: a note, not an error
+    plots.viscosity_effects(t.assign(artificial_viscosity_m2_s=np.nan), tmp_path / "e.png", empty_ok=True)
+    with pytest.raises(ValueError, match="no run of the table has an artificial viscosity"):
+        plots.viscosity_effects(t.drop(columns=["artificial_viscosity_m2_s"]), tmp_path / "x.png")

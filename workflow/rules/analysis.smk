@@ -67,6 +67,7 @@ rule factors:
     output:
         table="results/{campaign}/factors/{comparison}.csv",
         figure="results/{campaign}/figures/{comparison}-factors.png",
+        viscosity="results/{campaign}/figures/{comparison}-viscosity.png",
     params:
         comparison=comparison_spec,
         runs=lambda wc: CAMPAIGNS[wc.campaign]["runs"],

@@ -1,4 +1,5 @@
-"""Adapter: one comparison's one-factor-at-a-time table at P1 and its figure (sloshing.factors)."""
+"""Adapter: one comparison's one-factor-at-a-time table at P1, its figure, and its errors against the SPH runs'
+artificial viscosity (sloshing.factors, sloshing.plots)."""
 
 from sloshing.cli import run_adapter
 
@@ -10,6 +11,7 @@ def main():
     with outputs.replacing(snakemake.output.table) as tmp:  # noqa: F821
         t.to_csv(tmp, index=False)
     plots.factor_effects(t, snakemake.output.figure)  # noqa: F821
+    plots.viscosity_effects(t, snakemake.output.viscosity, empty_ok=True)  # noqa: F821
 
 
 run_adapter(snakemake, main)  # noqa: F821
