@@ -196,6 +196,10 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
     out["wet_fraction"] = metrics.wet_fraction(probes.total_pressure(ds), t_start, t_end, _wet_threshold_pa(ds)).values
     out["alpha_wet_fraction"] = (metrics.wet_fraction(ds["gauge_alpha"], t_start, t_end, 0.5).values
                                  if "gauge_alpha" in ds.data_vars else np.nan)
+    # what each gauge reads while wet and while dry: mean = wet_fraction wet_mean + (1 - wet_fraction) dry_mean
+    for key, wet in (("wet_mean_pa", True), ("dry_mean_pa", False)):
+        out[key] = metrics.split_mean_pressure(p, probes.total_pressure(ds), t_start, t_end, _wet_threshold_pa(ds),
+                                               wet=wet).values
     try:
         out["dominant_frequency_hz"] = metrics.dominant_frequency(p, t_start, t_end).values
     except ValueError:  # too few samples for a spectrum in a short window: no frequency, not an error

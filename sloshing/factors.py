@@ -18,6 +18,8 @@ runs' specs only (nothing typed in):
 * ``wet_fraction`` (share of the window the gauge is under water by its total pressure,
   ``sloshing.metrics.wet_fraction``) and ``d_wet_fraction``, beside the reference's own
   (``reference_wet_fraction``, and ``reference_alpha_wet_fraction`` by the VOF fraction where present);
+* ``wet_mean_pa`` / ``dry_mean_pa`` (and the reference's): what the gauge reads on average while wet and while
+  dry (``sloshing.metrics.split_mean_pressure``), the two parts of the mean with the wet fraction;
 * ``rmse_pa``, ``lag_corrected_rmse_pa`` and ``wall_time_s`` with ``cost_ratio`` = wall time / base's, and
   the load-independent work, ``particle_steps`` = steps x particles (elements), with ``work_ratio`` = that /
   base's (wall times on a shared CPU move with the load; the work does not);
@@ -135,6 +137,10 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
             "wet_fraction": float(r.get("wet_fraction", np.nan)),
             "reference_wet_fraction": float(ref.get("wet_fraction", np.nan)),
             "reference_alpha_wet_fraction": float(ref.get("alpha_wet_fraction", np.nan)),
+            "wet_mean_pa": float(r.get("wet_mean_pa", np.nan)),
+            "reference_wet_mean_pa": float(ref.get("wet_mean_pa", np.nan)),
+            "dry_mean_pa": float(r.get("dry_mean_pa", np.nan)),
+            "reference_dry_mean_pa": float(ref.get("dry_mean_pa", np.nan)),
             "rmse_pa": float(r["rmse_pa"]),
             "lag_corrected_rmse_pa": float(r.get("lag_corrected_rmse_pa", np.nan)),
             "wall_time_s": float(r["wall_time_s"]), "device": r["device"],

@@ -90,6 +90,7 @@ __all__ = [
     "elevation_summary",
     "lag_table",
     "wet_fraction",
+    "split_mean_pressure",
     "WET_DEPTH_M",
 ]
 
@@ -287,6 +288,39 @@ def _wet_fraction_np(x, t, threshold, t_start=None, t_end=None):
     wet = (xw[..., :-1] >= threshold).astype(float)
     out = (wet * w).sum(axis=-1) / w.sum()
     return np.where(np.isnan(xw).any(axis=-1), np.nan, out)
+
+
+def _split_mean_np(x, wet_by, t, threshold, t_start=None, t_end=None, wet=True):
+    """Sample-and-hold time mean of ``x`` over the part of ``[t_start, t_end]`` where ``wet_by >= threshold``
+    (``wet``) or below it (not ``wet``), weighted as :func:`_wet_fraction_np`; NaN where that part is empty or the
+    window holds a NaN."""
+    xw, tw = _windowed(x, t, t_start, t_end, "wet-mean window")
+    bw, _ = _windowed(wet_by, t, t_start, t_end, "wet-mean window")
+    w = np.diff(tw)
+    sel = (bw[..., :-1] >= threshold) if wet else (bw[..., :-1] < threshold)
+    weight = sel * w
+    total = weight.sum(axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = (np.nan_to_num(xw[..., :-1]) * weight).sum(axis=-1) / total
+    bad = np.isnan(xw).any(axis=-1) | np.isnan(bw).any(axis=-1) | (total <= 0)
+    return np.where(bad, np.nan, out)
+
+
+def split_mean_pressure(p: xr.DataArray, p_total: xr.DataArray, t_start, t_end, threshold, *, wet: bool = True,
+                        dim="time") -> xr.DataArray:
+    """Time mean of the gauge pressure ``p`` (Pa) over the part of ``[t_start, t_end]`` (s) that the gauge is
+    under water (``wet``: ``p_total >= threshold``, as :func:`wet_fraction` decides it) or dry (not ``wet``).
+
+    The window's mean splits into the two: mean = f m_wet + (1 - f) m_dry with f the wet fraction (to the
+    difference between a sample mean and a time mean), so a mean error between two solvers splits into how long
+    each gauge is wet and what it reads while wet (issue #14 item 3). NaN where that part of the window is empty.
+    Returns a DataArray without ``time``; Pa."""
+    t = _time_of(p, dim)
+    res = xr.apply_ufunc(
+        _split_mean_np, p, p_total, input_core_dims=[[dim], [dim]],
+        kwargs=dict(t=t, threshold=float(threshold), t_start=t_start, t_end=t_end, wet=wet),
+    )
+    return _finish(res, p, "wet-time mean pressure" if wet else "dry-time mean pressure")
 
 
 def _cycle_peaks_np(x, t, period, t_start=None, n_cycles=9):

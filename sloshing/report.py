@@ -111,7 +111,7 @@ def stability_section(t: pd.DataFrame) -> str:
 FACTOR_COLUMNS = ("run", "change", "mean_peak_pa", "mean_peak_rel_error", "d_mean_peak_rel_error", "gap_closed",
                   "mean_pa", "mean_error_pa", "lag_s", "d_lag_s", "wet_fraction", "d_wet_fraction", "reference_wet_fraction",
                   "reference_alpha_wet_fraction", "rmse_pa", "lag_corrected_rmse_pa", "wall_time_s", "cost_ratio",
-                  "work_ratio", "artificial_viscosity_m2_s")
+                  "work_ratio", "artificial_viscosity_m2_s", "wet_mean_pa", "reference_wet_mean_pa")
 
 
 def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None) -> str:

@@ -597,3 +597,20 @@ def test_lag_with_a_window_ending_at_the_runs_end():
     lc = float(M.lag_corrected_rmse(c, r, 15.0, 20.0, max_lag_s=0.5 * T)[0])
     used = (t >= 15.0) & (t <= 20.0 - 0.082)  # the reference samples whose shifted time the candidate has
     assert lc == pytest.approx(0.27 * np.sqrt(np.mean(_impacts(t[used]) ** 2)), rel=5e-3)  # as the test above
+
+
+def test_split_mean_pressure_known_answer_and_identity():
+    """A gauge wet for the first 40 % of a 10 s window at 200 Pa and dry after at -73.4 Pa (hydrodynamic, the calm
+    tank removed): wet mean 200, dry mean -73.4, and f m_wet + (1 - f) m_dry is the window's time mean."""
+    t = np.arange(0.0, 10.0 + 5e-4, 1e-3)
+    wet = t < 4.0
+    p = xr.DataArray(np.where(wet, 200.0, -73.4), dims="time", coords={"time": t})
+    total = xr.DataArray(np.where(wet, 273.4, 0.0), dims="time", coords={"time": t})
+    thr = 1000.0 * 9.81 * M.WET_DEPTH_M
+    m_wet = float(M.split_mean_pressure(p, total, 0.0, 10.0, thr, wet=True))
+    m_dry = float(M.split_mean_pressure(p, total, 0.0, 10.0, thr, wet=False))
+    f = float(M.wet_fraction(total, 0.0, 10.0, thr))
+    assert m_wet == pytest.approx(200.0) and m_dry == pytest.approx(-73.4) and f == pytest.approx(0.4, abs=1e-4)
+    assert f * m_wet + (1 - f) * m_dry == pytest.approx(float(M.mean_pressure(p, 0.0, 10.0, how="time")), abs=0.05)
+    # never dry in the window: the dry mean is NaN, not 0
+    assert np.isnan(float(M.split_mean_pressure(p, total, 0.0, 3.0, thr, wet=False)))
