@@ -193,13 +193,13 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
         out["max_abs_over_hydrostatic"] = np.where(p_hs > 0, out["max_abs_pa"] / p_hs, np.nan)
     # the share of the window each gauge is under water (issue #14 item 3), by total pressure for every solver,
     # and by the volume fraction where a VOF solver records it (openfoam_cases: gauge_alpha)
-    out["wet_fraction"] = metrics.wet_fraction(probes.total_pressure(ds), t_start, t_end, _wet_threshold_pa(ds)).values
+    p_total, wet_pa = probes.total_pressure(ds), _wet_threshold_pa(ds)
+    out["wet_fraction"] = metrics.wet_fraction(p_total, t_start, t_end, wet_pa).values
     out["alpha_wet_fraction"] = (metrics.wet_fraction(ds["gauge_alpha"], t_start, t_end, 0.5).values
                                  if "gauge_alpha" in ds.data_vars else np.nan)
     # what each gauge reads while wet and while dry: mean = wet_fraction wet_mean + (1 - wet_fraction) dry_mean
     for key, wet in (("wet_mean_pa", True), ("dry_mean_pa", False)):
-        out[key] = metrics.split_mean_pressure(p, probes.total_pressure(ds), t_start, t_end, _wet_threshold_pa(ds),
-                                               wet=wet).values
+        out[key] = metrics.split_mean_pressure(p, p_total, t_start, t_end, wet_pa, wet=wet).values
     try:
         out["dominant_frequency_hz"] = metrics.dominant_frequency(p, t_start, t_end).values
     except ValueError:  # too few samples for a spectrum in a short window: no frequency, not an error
