@@ -189,7 +189,7 @@ campaigns:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
   gap-fine:
-    description: "The gap campaign's one-factor-at-a-time study at dp 1.6 mm from the paper's Table 3 settings (issue #14 items 1, 3, 4): p25 sway 1.08 Hz from a 0.5 s settle to 18 s, 2D SPH at dp 1.6 mm (coefsound 60) with one setting changed per run (sound speed 20 = preset fast, preset accurate, artificial viscosity, delta-SPH form, mDBC walls, gauge offset, the air phase, dp 0.8 mm), one batch on one GPU (sph_batch_gpu-gap-fine), against interFoam at 6/4/3 mm on the CPU (its own GCI band)."
+    description: "The gap campaign's one-factor-at-a-time study at dp 1.6 mm from the paper's Table 3 settings (issue #14 items 1, 3, 4): p25 sway 1.08 Hz from a 0.5 s settle to 18 s, 2D SPH at dp 1.6 mm (coefsound 60) with one setting changed per run (sound speed 20 = preset fast, preset accurate, artificial viscosity, delta-SPH form, mDBC walls, gauge offset, the air phase, dp 0.8 mm; and alpha 0.01 and preset accurate again at dp 0.8 mm), as two GPU batches (sph_batch_gpu-gap-fine, sph_batch_gpu-gap-fine-0.8mm), against interFoam at 6/4/3 mm on the CPU (its own GCI band)."
     # a run that blows up (mDBC, air) is recorded (status.json) and the batch's other runs land
     on_divergence: record
     runs:
