@@ -277,28 +277,31 @@ def _mean_np(x, t, t_start=None, t_end=None, how="samples"):
     raise ValueError(f"how must be 'samples' or 'time', got {how!r}")
 
 
+def _wet_hold_weights(x, t, threshold, t_start, t_end, what):
+    """The sample-and-hold weights of ``[t_start, t_end]``: each sample's interval to the next one (s), and
+    whether ``x >= threshold`` over it; also the windowed ``x`` (its NaNs decide the callers' NaN)."""
+    xw, tw = _windowed(x, t, t_start, t_end, what)
+    return xw, np.diff(tw), xw[..., :-1] >= threshold
+
+
 def _wet_fraction_np(x, t, threshold, t_start=None, t_end=None):
     """Time share of ``[t_start, t_end]`` with ``x >= threshold``: each sample holds until the next one.
 
     Sample-and-hold weights make the share independent of the sampling (uniform for SPH,
     one sample per solver step for interFoam). NaN inside the window -> NaN.
     """
-    xw, tw = _windowed(x, t, t_start, t_end, "wet-fraction window")
-    w = np.diff(tw)
-    wet = (xw[..., :-1] >= threshold).astype(float)
+    xw, w, wet = _wet_hold_weights(x, t, threshold, t_start, t_end, "wet-fraction window")
     out = (wet * w).sum(axis=-1) / w.sum()
     return np.where(np.isnan(xw).any(axis=-1), np.nan, out)
 
 
 def _split_mean_np(x, wet_by, t, threshold, t_start=None, t_end=None, wet=True):
     """Sample-and-hold time mean of ``x`` over the part of ``[t_start, t_end]`` where ``wet_by >= threshold``
-    (``wet``) or below it (not ``wet``), weighted as :func:`_wet_fraction_np`; NaN where that part is empty or the
-    window holds a NaN."""
-    xw, tw = _windowed(x, t, t_start, t_end, "wet-mean window")
-    bw, _ = _windowed(wet_by, t, t_start, t_end, "wet-mean window")
-    w = np.diff(tw)
-    sel = (bw[..., :-1] >= threshold) if wet else (bw[..., :-1] < threshold)
-    weight = sel * w
+    (``wet``) or below it (not ``wet``), with the weights of :func:`_wet_fraction_np`; NaN where that part is
+    empty or the window holds a NaN."""
+    xw, _ = _windowed(x, t, t_start, t_end, "wet-mean window")
+    bw, w, is_wet = _wet_hold_weights(wet_by, t, threshold, t_start, t_end, "wet-mean window")
+    weight = (is_wet if wet else ~is_wet) * w
     total = weight.sum(axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
         out = (np.nan_to_num(xw[..., :-1]) * weight).sum(axis=-1) / total
