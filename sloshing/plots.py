@@ -145,12 +145,12 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
             ax = axes[i, j]
             g = t[(t["comparison"] == comp) & (t["probe"] == gauge)]
             cand = g[(g["role"] == "candidate") & np.isfinite(g[err]) & (g["wall_time_s"] > 0)]
-            for _, r in cand.iterrows():
+            shared = speed_error.shared_wall_time(cand)           # the batch's wall time: hollow
+            for k, r in cand.iterrows():
                 sph = "sph" in str(r.get("engine", r.get("solver", ""))).lower()
                 c = colour.get(r.get("device_kind", "CPU"), "C7")
-                shared = float(r.get("batch_runs", 1) or 1) > 1      # the batch's wall time: hollow
                 ax.scatter(r["wall_time_s"], r[err], marker="s" if sph else "o", s=36, zorder=3,
-                           facecolors="none" if shared else c, edgecolors=c, lw=1.2)
+                           facecolors="none" if shared[k] else c, edgecolors=c, lw=1.2)
                 label = str(r["run"]).removeprefix(f"{comp}-")
                 ax.annotate(label, (r["wall_time_s"], r[err]), fontsize=6, xytext=(3, 3), textcoords="offset points")
             flag = f"pareto_{err}"

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["pareto_front", "table", "device_kind", "ERRORS"]
+__all__ = ["pareto_front", "table", "device_kind", "shared_wall_time", "ERRORS"]
 
 # error columns drawn and given a Pareto flag, where the comparison tables carry them (the lag-corrected
 # RMSE: sloshing.metrics.lag_table, once campaign.compare adds it)
@@ -47,6 +47,14 @@ _KEEP = ("comparison", "run", "role", "engine", "solver", "dim", "resolution_m",
          "mean_peak_reference_pa", "mean_peak_error_pa", "mean_peak_abs_error_pa", "mean_peak_rel_error",
          "ref_mean_peak_u_pa", "mean_peak_within_ref_u", "pareto_rmse_pa", "pareto_mean_peak_abs_error_pa",
          "pareto_lag_corrected_rmse_pa", "batch_runs")
+
+
+def shared_wall_time(rows: pd.DataFrame) -> pd.Series:
+    """True for a run of a batch (sph.batch; probe attribute ``batch_runs`` > 1): its ``wall_time_s`` is the
+    batch's, shared with the others, not its own cost. False where the column is absent or empty (one run)."""
+    if "batch_runs" not in rows:
+        return pd.Series(False, index=rows.index)
+    return pd.to_numeric(rows["batch_runs"], errors="coerce").fillna(1).gt(1)
 
 
 def pareto_front(cost, error) -> np.ndarray:
@@ -123,9 +131,7 @@ def table(metrics_tables, gci_tables: dict | None = None, probes=("P1", "P2")) -
         g.loc[has, "mean_peak_within_ref_u"] = g.loc[has, "mean_peak_abs_error_pa"] <= g.loc[has, "ref_mean_peak_u_pa"]
         if "lag_corrected_rmse_pa" in g:
             g.loc[g["role"] == "reference", "lag_corrected_rmse_pa"] = 0.0
-        # a run of a batch (sph.batch, probe attribute batch_runs > 1) carries the batch's wall time, shared with
-        # the others: not its own cost, so it takes no part in the front
-        solo = g["batch_runs"].fillna(1).le(1) if "batch_runs" in g else pd.Series(True, index=g.index)
+        solo = ~shared_wall_time(g)        # a batch's shared wall time is not a run's own cost: off the front
         for err in [e for e in ERRORS if e in g]:
             flag = np.zeros(len(g), dtype=bool)
             for _, h in g[(g["role"] == "candidate") & solo].groupby("probe"):
