@@ -189,7 +189,7 @@ campaigns:
       p25-sway: [of-6mm, of-4mm, of-3mm]
 
   gap-fine:
-    description: "The gap campaign's one-factor-at-a-time study at dp 1.6 mm from the paper's Table 3 settings (issue #14 items 1, 3, 4): p25 sway 1.08 Hz from a 0.5 s settle to 18 s, 2D SPH at dp 1.6 mm (coefsound 60) with one setting changed per run (sound speed 20 = preset fast, preset accurate, artificial viscosity, delta-SPH form, mDBC walls, gauge offset, the air phase, dp 0.8 mm; and alpha 0.01 and preset accurate again at dp 0.8 mm), as two GPU batches (sph_batch_gpu-gap-fine, sph_batch_gpu-gap-fine-0.8mm), against interFoam at 6/4/3 mm on the CPU (its own GCI band)."
+    description: "The gap campaign's one-factor-at-a-time study at dp 1.6 mm from the paper's Table 3 settings (issue #14 items 1, 3, 4): p25 sway 1.08 Hz from a 0.5 s settle to 18 s, 2D SPH at dp 1.6 mm (coefsound 60) with one setting changed per run (sound speed 20 = preset fast, preset accurate, artificial viscosity, delta-SPH form, mDBC walls, gauge offset, the air phase, dp 0.8 mm; and alpha 0.01, preset accurate and coefsound 20 again at dp 0.8 mm), as two GPU batches (sph_batch_gpu-gap-fine, sph_batch_gpu-gap-fine-0.8mm), against interFoam at 6/4/3 mm on the CPU (its own GCI band)."
     # a run that blows up (mDBC, air) is recorded (status.json) and the batch's other runs land
     on_divergence: record
     runs:
@@ -208,21 +208,22 @@ campaigns:
       # the cheap air phase with the base's coefh 1.2 and coefsound 60 (not Table 6's 0.95 / 65): only the air differs
       sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
       sph-dp0.8mm:   {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
-      # the changes that moved P1 most at 1.6 mm (artificial viscosity; preset accurate), again at the paper's
+      # the changes that moved P1 most at 1.6 mm (artificial viscosity; sound speed; preset accurate), again at the paper's
       # dp 0.8 mm (batch gpu-gap-fine-0.8mm)
       sph-dp0.8mm-alpha0.01: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {visc_alpha: 0.01}}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      sph-dp0.8mm-cs20: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
     comparisons:
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc,
                       sph-offset1.0h, sph-offset2.0h, sph-air, sph-dp0.8mm, sph-dp0.8mm-alpha0.01,
-                      sph-dp0.8mm-accurate]}
+                      sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
     sph_batches:
       gpu-gap-fine: [sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc, sph-offset1.0h,
                      sph-offset2.0h, sph-air, sph-dp0.8mm]
-      gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate]
+      gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
