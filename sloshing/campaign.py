@@ -167,14 +167,19 @@ def describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None,
     return _describe(ds, t_start, t_end, period)
 
 
-def _wet_threshold_pa(ds: xr.Dataset) -> float:
-    """rho_w g WET_DEPTH_M of the run's scene (``sloshing.metrics.WET_DEPTH_M``) [Pa]."""
+def _rho_g(ds: xr.Dataset) -> float:
+    """rho_w g of the run's scene [Pa/m]."""
     try:
         s = scene.load(ds.attrs["scene"])
         rho, g = s.water.density_kg_m3, s.gravity_m_s2
     except (KeyError, scene.SceneError):   # a file of no known scene: the default fluids
         rho, g = scene.WATER.density_kg_m3, 9.81
-    return rho * g * metrics.WET_DEPTH_M
+    return rho * g
+
+
+def _wet_threshold_pa(ds: xr.Dataset) -> float:
+    """rho_w g WET_DEPTH_M of the run's scene (``sloshing.metrics.WET_DEPTH_M``) [Pa]."""
+    return _rho_g(ds) * metrics.WET_DEPTH_M
 
 
 def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None) -> pd.DataFrame:
@@ -200,11 +205,43 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
     # what each gauge reads while wet and while dry: mean = wet_fraction wet_mean + (1 - wet_fraction) dry_mean
     for key, wet in (("wet_mean_pa", True), ("dry_mean_pa", False)):
         out[key] = metrics.split_mean_pressure(p, p_total, t_start, t_end, wet_pa, wet=wet).values
+    # what each gauge reads per metre of water above it at the nearest wave probe: the run-up or the pressure
+    # under it (issue #14 item 3)
+    out["column_pressure_ratio"] = (metrics.column_pressure_ratio(p_total, probes.gauge_column_m(ds), t_start, t_end,
+                                                                  _rho_g(ds)).values
+                                    if probes.has_elevation(ds) else np.nan)
     try:
         out["dominant_frequency_hz"] = metrics.dominant_frequency(p, t_start, t_end).values
     except ValueError:  # too few samples for a spectrum in a short window: no frequency, not an error
         out["dominant_frequency_hz"] = np.nan
     return out
+
+
+def column_table(comparison: dict, paths: list[str], probe: str = "P1") -> pd.DataFrame:
+    """Per run of a comparison (the reference first, then its candidates, in the order of ``paths``) and column bin:
+    the gauge ``probe``'s total pressure over the hydrostatic pressure of the water column above it at the nearest
+    wave probe, and the share of the window the column spends in the bin (``sloshing.metrics
+    .column_pressure_profile``, over the comparison's window). A run without wave probes has no rows."""
+    names = [comparison["reference"], *comparison["candidates"]]
+    if len(names) != len(paths):
+        raise ValueError(f"comparison {comparison['name']!r}: {len(names)} runs but {len(paths)} probe files")
+    t0, t1 = comparison["window_s"]
+    rows = []
+    for n, path in zip(names, paths):
+        ds = probes.open(path)
+        if not probes.has_elevation(ds) or probe not in ds["probe"].values:
+            continue
+        col = probes.gauge_column_m(ds).sel(probe=probe)
+        prof = metrics.column_pressure_profile(probes.total_pressure(ds).sel(probe=probe), col, t0, t1, _rho_g(ds))
+        for k in range(prof.sizes["column_bin"]):
+            rows.append({"comparison": comparison["name"], "run": n, "solver": ds.attrs["solver"],
+                         "resolution_m": float(ds.attrs["resolution_m"]), "probe": probe,
+                         "wave_probe": str(col["column_wave_probe"].values),
+                         "column_lo_m": float(prof["column_lo_m"][k]), "column_hi_m": float(prof["column_hi_m"][k]),
+                         "ratio": float(prof["ratio"][k]), "share": float(prof["share"][k]),
+                         "t_start_s": float(t0), "t_end_s": float(t1)})
+    return pd.DataFrame(rows, columns=["comparison", "run", "solver", "resolution_m", "probe", "wave_probe",
+                                       "column_lo_m", "column_hi_m", "ratio", "share", "t_start_s", "t_end_s"])
 
 
 def compare_pair(candidate: xr.Dataset, reference: xr.Dataset, t_start: float, t_end: float, period: float | None,

@@ -91,7 +91,11 @@ __all__ = [
     "lag_table",
     "wet_fraction",
     "split_mean_pressure",
+    "column_pressure_ratio",
+    "column_pressure_profile",
+    "COLUMN_BIN_EDGES_M",
     "WET_DEPTH_M",
+    "COLUMN_MIN_M",
 ]
 
 PAPER = "Trimulyono et al. 2019, J. Mar. Sci. Eng. 7(8):247, doi:10.3390/jmse7080247"
@@ -306,6 +310,22 @@ def _split_mean_np(x, wet_by, t, threshold, t_start=None, t_end=None, wet=True):
     with np.errstate(invalid="ignore", divide="ignore"):
         out = (np.nan_to_num(xw[..., :-1]) * weight).sum(axis=-1) / total
     bad = np.isnan(xw).any(axis=-1) | np.isnan(bw).any(axis=-1) | (total <= 0)
+    return np.where(bad, np.nan, out)
+
+
+def _column_ratio_np(p_total, column_m, t, rho_g, lo_m, hi_m=np.inf, t_start=None, t_end=None):
+    """Sample-and-hold time mean of ``p_total`` over the time mean of ``rho_g column_m``, both over the part of
+    ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (NaN columns: a dry or full line, left out); NaN
+    where that part is empty or a pressure in it is NaN."""
+    pw, tw = _windowed(p_total, t, t_start, t_end, "column window")
+    cw, _ = _windowed(column_m, t, t_start, t_end, "column window")
+    c, p, w = cw[..., :-1], pw[..., :-1], np.diff(tw)
+    with np.errstate(invalid="ignore"):
+        use = np.isfinite(c) & (c >= lo_m) & (c < hi_m)
+    weight = use * w
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = (np.where(use, p, 0.0) * weight).sum(axis=-1) / (rho_g * (np.where(use, c, 0.0) * weight).sum(axis=-1))
+    bad = (weight.sum(axis=-1) <= 0) | (np.isnan(p) & use).any(axis=-1)
     return np.where(bad, np.nan, out)
 
 
@@ -634,6 +654,69 @@ def wet_fraction(p_total: xr.DataArray, t_start, t_end, threshold, *, dim="time"
     )
     return _finish(res, p_total, "wet fraction of the window", units="1")
 
+
+COLUMN_MIN_M = 10.0e-3
+"""The shallowest water column over a gauge that :func:`column_pressure_ratio` counts by default: two SPH kernel
+supports at dp 1.6 mm (2h = 2 x 1.2 sqrt(2) x 1.6 mm = 5.4 mm) and three 3 mm cells, so that both solvers
+resolve the column, and seven times :data:`WET_DEPTH_M`, so that the gauge is wet [m]"""
+
+
+def column_pressure_ratio(p_total: xr.DataArray, column_m: xr.DataArray, t_start, t_end, rho_g, *,
+                          min_column_m=COLUMN_MIN_M, max_column_m=np.inf, dim="time") -> xr.DataArray:
+    """What a gauge reads per metre of water above it: the time mean of its total pressure ``p_total`` (Pa) over
+    the time mean of the hydrostatic pressure ``rho_g column_m`` of the water column above it, both over the part
+    of ``[t_start, t_end]`` (s) with ``min_column_m <= column_m < max_column_m`` (m; NaN columns left out).
+
+    ``column_m`` is ``sloshing.probes.gauge_column_m`` (the column at the wave probe nearest the gauge) and
+    ``rho_g`` is rho_w g (Pa/m). In a slow slosh the pressure under a column is near its hydrostatic pressure, so
+    the ratio is near 1 where the wave probe sits at the gauge; away from it, it also carries the surface's
+    slope between the two. Two solvers with the same ratio read the same pressure for the same column: a
+    difference in their wet-time mean pressure then comes from the column (the run-up), not from the
+    pressure under it (issue #14 item 3). Dimensionless; NaN where no sample has such a column."""
+    t = _time_of(p_total, dim)
+    c, p = _align_non_time(column_m, p_total, dim)
+    res = xr.apply_ufunc(
+        _column_ratio_np, p, c, input_core_dims=[[dim], [dim]],
+        kwargs=dict(t=t, rho_g=float(rho_g), lo_m=float(min_column_m), hi_m=float(max_column_m),
+                    t_start=t_start, t_end=t_end),
+    )
+    return _finish(res, p_total, "total pressure over the hydrostatic pressure of the column above", units="1")
+
+
+COLUMN_BIN_EDGES_M = (0.005, 0.010, 0.015, 0.020, 0.030, 0.045, 0.070)
+"""Column-height bins of :func:`column_pressure_profile` [m]: 5 mm wide where the columns over P1 of the 25 % fill
+are shallow and the gauge most often wet, wider up to 70 mm, above the tallest column at 10 mm from the wall in
+the gap-fine runs (65 mm)"""
+
+
+def _column_share_np(column_m, t, lo_m, hi_m, t_start=None, t_end=None):
+    """Sample-and-hold share of ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (NaN: neither)."""
+    cw, tw = _windowed(column_m, t, t_start, t_end, "column window")
+    w = np.diff(tw)
+    with np.errstate(invalid="ignore"):
+        use = np.isfinite(cw[..., :-1]) & (cw[..., :-1] >= lo_m) & (cw[..., :-1] < hi_m)
+    return (use * w).sum(axis=-1) / w.sum()
+
+
+def column_pressure_profile(p_total: xr.DataArray, column_m: xr.DataArray, t_start, t_end, rho_g, *,
+                            edges_m=COLUMN_BIN_EDGES_M, dim="time") -> xr.Dataset:
+    """:func:`column_pressure_ratio` in each column bin ``[edges_m[k], edges_m[k+1])`` (m), as ``ratio``, with
+    ``share``, the part of the window the column spends in the bin (sample-and-hold); dimension ``column_bin``
+    with coordinates ``column_lo_m``, ``column_hi_m``. Two runs that hold the same columns for the same shares
+    but read different ratios differ in the pressure under a given column, not in the run-up at the wave probe.
+    Dimensionless; ``ratio`` NaN for a bin no sample falls in."""
+    e = np.asarray(edges_m, dtype=float)
+    if e.ndim != 1 or e.size < 2 or not np.all(np.diff(e) > 0):
+        raise ValueError(f"edges_m must be at least two increasing column heights, got {edges_m!r}")
+    t = _time_of(column_m, dim)
+    ratio = [column_pressure_ratio(p_total, column_m, t_start, t_end, rho_g, min_column_m=a, max_column_m=b, dim=dim)
+             for a, b in zip(e[:-1], e[1:])]
+    share = [xr.apply_ufunc(_column_share_np, column_m, input_core_dims=[[dim]],
+                            kwargs=dict(t=t, lo_m=a, hi_m=b, t_start=t_start, t_end=t_end))
+             for a, b in zip(e[:-1], e[1:])]
+    out = xr.Dataset({"ratio": xr.concat(ratio, dim="column_bin").assign_attrs(ratio[0].attrs),
+                      "share": xr.concat(share, dim="column_bin").assign_attrs(units="1", long_name="share of the window")})
+    return out.assign_coords(column_lo_m=("column_bin", e[:-1]), column_hi_m=("column_bin", e[1:]))
 
 def cycle_peaks(p: xr.DataArray, period, t_start, n_cycles=9, *, dim="time") -> xr.DataArray:
     """Maximum pressure in each of ``n_cycles`` consecutive excitation periods.

@@ -442,6 +442,43 @@ def viscosity_effects(table: pd.DataFrame, path: str | Path, empty_ok: bool = Fa
     return _save(fig, path)
 
 
+def column_pressure(table: pd.DataFrame, path: str | Path, reference: str | None = None) -> Path:
+    """The gauge's total pressure per hydrostatic pressure of the water column above it at the nearest wave probe,
+    against that column (``sloshing.campaign.column_table``: one line per run, each bin at its middle; left), and
+    the share of the window the column spends in each bin (right). ``reference``: the run drawn in black. A table
+    without rows (no run with wave probes) gives a panel that says so."""
+    if table.empty:
+        fig, ax = plt.subplots(figsize=(6, 2))
+        ax.text(0.5, 0.5, "no run of this comparison has wave probes: no column to read the gauge against",
+                ha="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return _save(fig, path)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    runs = list(dict.fromkeys(table["run"]))
+    cmap = plt.get_cmap("tab20")
+    for k, run in enumerate(runs):
+        t = table[table["run"] == run]
+        mid = 0.5e3 * (t["column_lo_m"].to_numpy(float) + t["column_hi_m"].to_numpy(float))
+        solver = str(t["solver"].iloc[0])
+        style = (dict(color="k", lw=2.0, ls="-") if run == reference
+                 else dict(color=cmap(k % 20), lw=1.0, **_style(solver)))
+        label = f"{run} ({solver}, {1e3 * float(t['resolution_m'].iloc[0]):.1f} mm)"
+        axes[0].plot(mid, t["ratio"].to_numpy(float), marker="o", ms=3, label=label, **style)
+        axes[1].plot(mid, t["share"].to_numpy(float), marker="o", ms=3, **style)
+    t0 = table.iloc[0]
+    axes[0].axhline(1.0, color="0.5", lw=0.7)
+    axes[0].set_ylabel(f"{t0['probe']} total pressure / ρg·column")
+    axes[1].set_ylabel("share of the window")
+    for ax in axes:
+        ax.set_xlabel(f"water column above {t0['probe']} at {t0['wave_probe']} (mm)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=6, ncol=2)
+    fig.suptitle(f"{t0['comparison']}: what {t0['probe']} reads per water column, {t0['t_start_s']:g}–"
+                 f"{t0['t_end_s']:g} s (same shares, lower ratio: a lower pressure under the same column)", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
 
 

@@ -56,7 +56,7 @@ from sloshing import outputs
 from sloshing.scene import Scene
 
 __all__ = ["ProbeContractError", "REQUIRED_ATTRS", "make_dataset", "add_elevation", "has_elevation", "surface_z_m", "validate", "write", "open",
-           "is_complete", "git_commit", "Snapshot", "add_snapshots", "has_snapshots", "snapshots"]
+           "is_complete", "git_commit", "Snapshot", "add_snapshots", "has_snapshots", "snapshots", "gauge_column_m"]
 
 REQUIRED_ATTRS = (
     "solver",
@@ -396,6 +396,30 @@ def total_pressure(ds: xr.Dataset) -> xr.DataArray:
 def has_elevation(ds: xr.Dataset) -> bool:
     """True when the dataset carries the optional ``elevation_m`` (contract version 3)."""
     return "elevation_m" in ds.data_vars
+
+
+def gauge_column_m(ds: xr.Dataset) -> xr.DataArray:
+    """The water column above each gauge [m] (time, probe): the free surface at the wave probe nearest the gauge
+    in x on the gauge's side of the tank (``elevation_m`` + the calm level ``fill_depth_m``; tank frame) minus the
+    gauge's ``z``. NaN where that line is dry or full, or for a gauge with no wave probe on its side. The
+    coordinate ``column_wave_probe(probe)`` names the line used ("" for none). ``sloshing.metrics
+    .column_pressure_ratio`` reads the gauge's pressure against it."""
+    if not has_elevation(ds):
+        raise ProbeContractError("gauge_column_m needs elevation_m (contract version 3: a run with wave probes)")
+    wx = ds["wave_x_m"].values
+    names, cols = [], []
+    for g, xg in zip(ds["probe"].values, ds["x"].values):
+        side = np.flatnonzero(np.sign(wx) == np.sign(xg)) if xg != 0 else np.arange(wx.size)
+        if side.size == 0:
+            names.append("")
+            cols.append(np.full(ds.sizes["time"], np.nan))
+            continue
+        k = side[np.argmin(np.abs(wx[side] - xg))]
+        names.append(str(ds["wave_probe"].values[k]))
+        cols.append(ds["elevation_m"].isel(wave_probe=k).values + float(ds.attrs["fill_depth_m"]) - float(ds["z"].sel(probe=g)))
+    return xr.DataArray(np.stack(cols, axis=-1), dims=("time", "probe"),
+                        coords={"time": ds["time"], "probe": ds["probe"], "column_wave_probe": ("probe", names)},
+                        attrs={"units": "m", "long_name": "water column above the gauge at the nearest wave probe"})
 
 
 def write(ds: xr.Dataset, path: str | Path) -> Path:

@@ -111,12 +111,14 @@ def stability_section(t: pd.DataFrame) -> str:
 FACTOR_COLUMNS = ("run", "change", "mean_peak_pa", "mean_peak_rel_error", "d_mean_peak_rel_error", "gap_closed",
                   "mean_pa", "mean_error_pa", "lag_s", "d_lag_s", "wet_fraction", "d_wet_fraction", "reference_wet_fraction",
                   "reference_alpha_wet_fraction", "rmse_pa", "lag_corrected_rmse_pa", "wall_time_s", "cost_ratio",
-                  "work_ratio", "artificial_viscosity_m2_s", "wet_mean_pa", "reference_wet_mean_pa")
+                  "work_ratio", "artificial_viscosity_m2_s", "wet_mean_pa", "reference_wet_mean_pa",
+                  "column_pressure_ratio", "reference_column_pressure_ratio")
 
 
-def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None) -> str:
-    """The one-factor-at-a-time table and figure of a comparison (sloshing.factors), and its errors against the
-    SPH runs' artificial viscosity (``viscosity``, sloshing.plots.viscosity_effects) where given."""
+def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None, column: str | None = None) -> str:
+    """The one-factor-at-a-time table and figure of a comparison (sloshing.factors), its errors against the
+    SPH runs' artificial viscosity (``viscosity``, sloshing.plots.viscosity_effects) and the gauge's pressure per
+    water column (``column``, sloshing.plots.column_pressure) where given."""
     g = html.escape(str(t["probe"].iloc[0]))
     base = t.iloc[0]
     return "".join([
@@ -127,12 +129,19 @@ def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None) 
         "each run's change from the base (mean-peak error as a fraction of the reference), <code>gap_closed</code> the "
         "share of the base's mean-peak gap the change removes (negative: widens it). Wet fraction: the share of the window "
         f"the gauge is under water by its total pressure (≥ ρ<sub>w</sub>g × {1e3 * _metrics.WET_DEPTH_M:g} mm), the "
-        "reference's also by its VOF fraction (α ≥ 0.5). Effects are measured at the base's operating point and add "
+        "reference's also by its VOF fraction (α ≥ 0.5). <code>column_pressure_ratio</code>: the gauge's total pressure "
+        "over ρ<sub>w</sub>g times the water column above it at the nearest wave probe (columns ≥ "
+        f"{1e3 * _metrics.COLUMN_MIN_M:g} mm): the same ratio as the reference's puts a wet-time deficit in the run-up, "
+        "a lower one in the pressure under the column. Effects are measured at the base's operating point and add "
         "up only where the factors do not interact (sloshing/factors.py).</p>",
         _img(figure),
         (_img(viscosity) + '<p class="note">The same runs against the kinematic viscosity that each SPH run\'s '
          "artificial viscosity amounts to, α h c<sub>0</sub> / (2 (d + 2)) (Monaghan 2005, Rep. Prog. Phys. 68:1703): "
          "α, the sound speed and the resolution all set it.</p>") if viscosity else "",
+        (_img(column) + f'<p class="note">What {g} reads per water column above it at the nearest wave probe, bin by '
+         "bin (sloshing.campaign.column_table): where a run holds the reference's columns for the same shares of the "
+         "window (right) but reads a lower ratio (left), its deficit is in the pressure under the column, not in the "
+         "run-up at the wave probe.</p>") if column else "",
         _table(t[[c for c in FACTOR_COLUMNS if c in t.columns]])])
 
 
@@ -353,7 +362,7 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                       "roll (experiment, two- and single-phase SPH).</p>", _img(surfaces[comp["name"]])]
         if comp["name"] in by_factors:
             f = by_factors[comp["name"]]
-            parts += [factors_section(pd.read_csv(f["table"]), f["figure"], f.get("viscosity"))]
+            parts += [factors_section(pd.read_csv(f["table"]), f["figure"], f.get("viscosity"), f.get("column"))]
         sname, _ = band_series(campaign, comp)
         if sname in by_series:
             shown.add(sname)

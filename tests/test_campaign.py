@@ -141,3 +141,39 @@ def test_prepare_run_writes_both_and_refuses_bad_targets(tmp_path):
     with pytest.raises(ValueError, match="is a directory"):
         campaign.prepare_run({"scene": SCENE, "end_time_s": 1.0}, tmp_path / "s2.yaml", tmp_path / "d")
     assert not (tmp_path / "s2.yaml").exists()  # refused before anything was written
+
+
+def _write_column(path, ratio, solver="openfoam", column_m=0.02):
+    """A run whose P1 reads ``ratio`` rho g column under a steady column ``column_m`` at W2 (its wave probe)."""
+    s = scene.load(SCENE)
+    t = np.arange(0.0, 4.0 + 5e-4, 1e-3)
+    z1 = s.gauge("P1").z_m
+    e = np.stack([np.zeros(t.size), np.full(t.size, column_m - (s.fill_depth_m - z1))], axis=1)
+    total = np.zeros((t.size, 3))
+    total[:, 0] = ratio * s.water.density_kg_m3 * s.gravity_m_s2 * column_m
+    ds = probes.make_dataset(t, None, s, total_pressure_pa=total, elevation=e, solver=solver, solver_version="0",
+                             dim=2, phases=1, resolution_m=0.003, n_elements=1, n_steps=1, wall_time_s=1.0, device="cpu")
+    probes.write(ds, path)
+    return str(path)
+
+
+def test_column_table_reads_each_run_against_its_own_column(tmp_path):
+    """Two runs under the same 20 mm column, one reading its hydrostatic pressure, the other 0.6 of it: the table
+    gives 1.0 and 0.6 in the 20-30 mm bin, the whole window as its share, and none in the other bins; a run
+    without wave probes has no rows; the figure is written, also for an empty table."""
+    comp = {"name": "c", "reference": "ref", "candidates": ["low", "bare"], "window_s": [1.0, 3.0]}
+    paths = [_write_column(tmp_path / "ref.nc", 1.0), _write_column(tmp_path / "low.nc", 0.6, solver="sph"),
+             _write(tmp_path / "bare.nc", 100.0)]
+    t = campaign.column_table(comp, paths)
+    assert set(t["run"]) == {"ref", "low"} and set(t["wave_probe"]) == {"W2"}
+    hit = t[t["column_lo_m"] == 0.020].set_index("run")
+    assert hit.loc["ref", "ratio"] == pytest.approx(1.0) and hit.loc["low", "ratio"] == pytest.approx(0.6)
+    assert hit.loc["ref", "share"] == pytest.approx(1.0)
+    assert t[t["column_lo_m"] != 0.020]["ratio"].isna().all()
+    assert plots.column_pressure(t, tmp_path / "c.png", reference="ref").stat().st_size > 0
+    assert plots.column_pressure(t.iloc[0:0], tmp_path / "e.png").stat().st_size > 0
+    with pytest.raises(ValueError, match="2 probe files"):
+        campaign.column_table(comp, paths[:2])
+    # the comparison table carries the scalar ratio (columns >= COLUMN_MIN_M) for runs with wave probes
+    d = campaign.describe(probes.open(paths[1]), 1.0, 3.0, 1 / F)
+    assert float(d.set_index("probe").loc["P1", "column_pressure_ratio"]) == pytest.approx(0.6)

@@ -150,12 +150,15 @@ def test_factor_table_and_figure_through_the_workflow_into_the_report(tmp_path):
                    "base: base}\n")
     r = subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "-c1", "--configfile", str(cfg),
                         "-d", str(tmp_path), "--allowed-rules", "prepare_run", "compare", "plot_comparison", "factors",
-                        "speed_vs_error", "throughput", "report"], capture_output=True, text=True, timeout=600)
+                        "column", "speed_vs_error", "throughput", "report"], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
     t = pd.read_csv(tmp_path / "results" / "x" / "factors" / "c.csv")
     assert list(t["change"]) == ["(base)", "dp 4 mm"]
     assert t["gap_closed"].iloc[1] == pytest.approx(0.5, abs=5e-3)
     assert (tmp_path / "results" / "x" / "figures" / "c-factors.png").is_file()
+    # the synthetic files have no wave probes: the column table is empty and its figure says so
+    assert pd.read_csv(tmp_path / "results" / "x" / "factors" / "c-column.csv").empty
+    assert (tmp_path / "results" / "x" / "figures" / "c-column.png").is_file()
     html = (tmp_path / "reports" / "x.html").read_text()
     assert "One change at a time from <code>base</code> at P1" in html
 

@@ -614,3 +614,24 @@ def test_split_mean_pressure_known_answer_and_identity():
     assert f * m_wet + (1 - f) * m_dry == pytest.approx(float(M.mean_pressure(p, 0.0, 10.0, how="time")), abs=0.05)
     # never dry in the window: the dry mean is NaN, not 0
     assert np.isnan(float(M.split_mean_pressure(p, total, 0.0, 3.0, thr, wet=False)))
+
+
+def test_column_pressure_ratio_known_answer():
+    """A gauge under a column of 20 mm for 6 s reading 1.5 rho g column, then under 40 mm for 4 s reading 0.5 rho g
+    column (one bin each), with a dry line (NaN column) in between: the ratio of the two time means over the columns
+    counted, each bin alone, and its share of the window."""
+    rho_g = 1000.0 * 9.81
+    t = np.arange(0.0, 11.0 + 5e-4, 1e-3)
+    col = np.where(t < 6.0, 0.020, np.where(t < 7.0, np.nan, 0.040))
+    p = np.where(t < 6.0, 1.5 * rho_g * 0.020, np.where(t < 7.0, 0.0, 0.5 * rho_g * 0.040))
+    P, C = _da(t, p), _da(t, col)
+    both = float(M.column_pressure_ratio(P, C, 0.0, 11.0, rho_g)[0])
+    assert both == pytest.approx((6 * 1.5 * 0.020 + 4 * 0.5 * 0.040) / (6 * 0.020 + 4 * 0.040), rel=1e-3)
+    prof = M.column_pressure_profile(P, C, 0.0, 11.0, rho_g, edges_m=(0.010, 0.030, 0.050, 0.070))
+    np.testing.assert_allclose(prof["ratio"].values[:2, 0], [1.5, 0.5], rtol=1e-9)
+    assert np.isnan(prof["ratio"].values[2, 0])          # no column in the last bin
+    np.testing.assert_allclose(prof["share"].values[:, 0], [6 / 11, 4 / 11, 0.0], atol=2e-4)
+    # a column below the default minimum (10 mm) is not counted
+    assert np.isnan(float(M.column_pressure_ratio(P, _da(t, np.full(t.size, 0.005)), 0.0, 11.0, rho_g)[0]))
+    with pytest.raises(ValueError, match="increasing"):
+        M.column_pressure_profile(P, C, 0.0, 11.0, rho_g, edges_m=(0.03, 0.01))

@@ -339,3 +339,21 @@ def test_git_commit_from_the_environment_must_be_a_commit_id(monkeypatch, capsys
         monkeypatch.delenv("SLOSHING_GIT_COMMIT")
         probes.git_commit.cache_clear()
         probes.git_commit()
+
+
+def test_gauge_column_is_the_surface_at_the_nearest_wave_probe_above_the_gauge():
+    """P1 (x = +0.15 m, z = 0.045 m) takes W2 (x = +0.14 m), the line on its side: column = elevation + d - z_P1,
+    with d = 0.0525 m the calm level of the 25 % fill; a dry line (NaN) leaves the column NaN."""
+    s = scene.load("p25-sway-1.08hz-6.52mm")
+    t = np.linspace(0, 1, 5)
+    e = np.stack([np.full(t.size, -0.002), np.array([0.0, 0.01, np.nan, 0.02, -0.005])], axis=1)
+    ds = probes.make_dataset(t, np.zeros((t.size, 3)), s, elevation=e, **_kw())
+    col = probes.gauge_column_m(ds)
+    assert col.dims == ("time", "probe") and col.attrs["units"] == "m"
+    assert str(col["column_wave_probe"].sel(probe="P1").values) == "W2"
+    z1 = float(ds["z"].sel(probe="P1"))
+    expect = e[:, 1] + s.fill_depth_m - z1
+    np.testing.assert_allclose(col.sel(probe="P1").values, expect)
+    assert np.isnan(col.sel(probe="P1").values[2])
+    with pytest.raises(ProbeContractError, match="needs elevation_m"):
+        probes.gauge_column_m(_ds())

@@ -196,6 +196,8 @@ campaigns:
       of-6mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
       of-4mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
       of-3mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
+      # the reference's finest mesh (issue #13: the 4/3/2 mm series, ratios 1.33 and 1.5)
+      of-2mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002, end_time_s: 18.0, settle_s: 0.5}
       sph-base:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5}
       sph-cs20:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
       sph-accurate:  {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}

@@ -59,6 +59,24 @@ rule surface_figure:
         "../scripts/surface_figure.py"
 
 
+# What the comparison's gauge reads per water column above it (issue #14 item 3: the run-up or the pressure under
+# it), for the comparisons with a base run (sloshing.campaign.column_table, sloshing.plots.column_pressure).
+rule column:
+    input:
+        probes=probes_of,
+    output:
+        table="results/{campaign}/factors/{comparison}-column.csv",
+        figure="results/{campaign}/figures/{comparison}-column.png",
+    params:
+        comparison=comparison_spec,
+    log:
+        "results/{campaign}/logs/column/{comparison}.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/column.py"
+
 # One factor at a time (issue #14 item 3): a comparison with `base: <run>` gets a table of what each of
 # its other candidates' one change does to the error at P1 (sloshing.factors) and its figure.
 rule factors:

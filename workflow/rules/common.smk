@@ -155,6 +155,7 @@ def report_inputs(wildcards):
         "factors": [f"results/{c}/factors/{n}.csv" for n in factor_comparisons(c)],
         "factors_png": [f"results/{c}/figures/{n}-factors.png" for n in factor_comparisons(c)],
         "viscosity_png": [f"results/{c}/figures/{n}-viscosity.png" for n in factor_comparisons(c)],
+        "column_png": [f"results/{c}/figures/{n}-column.png" for n in factor_comparisons(c)],
         "surface_png": [f"results/{c}/figures/{n}-surface.png" for n in surface_comparisons(c)],
         "ensembles": [f"results/{c}/ensemble/{n}.csv" for n in ensemble_names(c)],
     }

@@ -13,8 +13,8 @@ def main():
     keys = set(i.keys())
     stability = list(i.stability) if "stability" in keys else []
     # report_inputs lists the factor tables and figures in the order of params.factors (common.smk factor_comparisons)
-    factors = [{"comparison": n, "table": t, "figure": f, "viscosity": v}
-               for n, t, f, v in zip(p.factors, i.factors, i.factors_png, i.viscosity_png, strict=True)]
+    factors = [{"comparison": n, "table": t, "figure": f, "viscosity": v, "column": c}
+               for n, t, f, v, c in zip(p.factors, i.factors, i.factors_png, i.viscosity_png, i.column_png, strict=True)]
     # and the free-surface figures in the order of params.surfaces (common.smk surface_comparisons)
     surfaces = dict(zip(p.surfaces, i.surface_png, strict=True))
     # and the ensemble tables in the order of params.ensembles (common.smk ensemble_names)
