@@ -205,11 +205,6 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
     # what each gauge reads while wet and while dry: mean = wet_fraction wet_mean + (1 - wet_fraction) dry_mean
     for key, wet in (("wet_mean_pa", True), ("dry_mean_pa", False)):
         out[key] = metrics.split_mean_pressure(p, p_total, t_start, t_end, wet_pa, wet=wet).values
-    # what each gauge reads per metre of water above it at the nearest wave probe: the run-up or the pressure
-    # under it (issue #14 item 3)
-    out["column_pressure_ratio"] = (metrics.column_pressure_ratio(p_total, probes.gauge_column_m(ds), t_start, t_end,
-                                                                  _rho_g(ds)).values
-                                    if probes.has_elevation(ds) else np.nan)
     try:
         out["dominant_frequency_hz"] = metrics.dominant_frequency(p, t_start, t_end).values
     except ValueError:  # too few samples for a spectrum in a short window: no frequency, not an error
@@ -265,6 +260,10 @@ def compare_pair(candidate: xr.Dataset, reference: xr.Dataset, t_start: float, t
         d["lag_s"] = d["probe"].astype(str).map(lt["lag_s"]).values
         d["lag_corrected_rmse_pa"] = d["probe"].astype(str).map(lt["lag_corrected_rmse_pa"]).values
         if probes.has_elevation(candidate) and probes.has_elevation(reference):
+            # what each gauge reads under the same water column as the reference's (issue #14 item 3)
+            prof = [metrics.column_pressure_profile(probes.total_pressure(x), probes.gauge_column_m(x), t0, t1, _rho_g(x))
+                    for x in (candidate, reference)]
+            d["column_pressure_vs_reference"] = metrics.column_pressure_vs_reference(*prof).values
             es = metrics.elevation_summary(candidate, reference, t0, t1, max_lag_s=0.5 * period)
             for w, r in es.iterrows():
                 d[f"elevation_lag_{w}_s"] = r["lag_s"]

@@ -20,9 +20,9 @@ runs' specs only (nothing typed in):
   (``reference_wet_fraction``, and ``reference_alpha_wet_fraction`` by the VOF fraction where present);
 * ``wet_mean_pa`` / ``dry_mean_pa`` (and the reference's): what the gauge reads on average while wet and while
   dry (``sloshing.metrics.split_mean_pressure``), the two parts of the mean with the wet fraction;
-* ``column_pressure_ratio`` (and the reference's): the gauge's total pressure per hydrostatic pressure of the
-  water column above it at the nearest wave probe (``sloshing.metrics.column_pressure_ratio``): equal ratios
-  put a wet-time pressure deficit in the column (the run-up), unequal ones in the pressure under it;
+* ``column_pressure_vs_reference``: what the gauge reads under the same water column (at the nearest wave probe)
+  as the reference's, relative to it (``sloshing.metrics.column_pressure_vs_reference``): 1 puts a wet-time
+  pressure deficit in the columns the run holds (the run-up), below 1 in the pressure under a given column;
 * ``rmse_pa``, ``lag_corrected_rmse_pa`` and ``wall_time_s`` with ``cost_ratio`` = wall time / base's, and
   the load-independent work, ``particle_steps`` = steps x particles (elements), with ``work_ratio`` = that /
   base's (wall times on a shared CPU move with the load; the work does not);
@@ -144,8 +144,7 @@ def table(metrics: pd.DataFrame, comparison: dict, runs: dict, probe: str = "P1"
             "reference_wet_mean_pa": float(ref.get("wet_mean_pa", np.nan)),
             "dry_mean_pa": float(r.get("dry_mean_pa", np.nan)),
             "reference_dry_mean_pa": float(ref.get("dry_mean_pa", np.nan)),
-            "column_pressure_ratio": float(r.get("column_pressure_ratio", np.nan)),
-            "reference_column_pressure_ratio": float(ref.get("column_pressure_ratio", np.nan)),
+            "column_pressure_vs_reference": float(r.get("column_pressure_vs_reference", np.nan)),
             "rmse_pa": float(r["rmse_pa"]),
             "lag_corrected_rmse_pa": float(r.get("lag_corrected_rmse_pa", np.nan)),
             "wall_time_s": float(r["wall_time_s"]), "device": r["device"],

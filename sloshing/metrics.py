@@ -93,6 +93,7 @@ __all__ = [
     "split_mean_pressure",
     "column_pressure_ratio",
     "column_pressure_profile",
+    "column_pressure_vs_reference",
     "COLUMN_BIN_EDGES_M",
     "WET_DEPTH_M",
     "COLUMN_MIN_M",
@@ -717,6 +718,24 @@ def column_pressure_profile(p_total: xr.DataArray, column_m: xr.DataArray, t_sta
     out = xr.Dataset({"ratio": xr.concat(ratio, dim="column_bin").assign_attrs(ratio[0].attrs),
                       "share": xr.concat(share, dim="column_bin").assign_attrs(units="1", long_name="share of the window")})
     return out.assign_coords(column_lo_m=("column_bin", e[:-1]), column_hi_m=("column_bin", e[1:]))
+
+def column_pressure_vs_reference(candidate: xr.Dataset, reference: xr.Dataset) -> xr.DataArray:
+    """What a candidate's gauge reads under the same water column as the reference's, relative to it: the mean over
+    the column bins of two :func:`column_pressure_profile` results of the candidate's ``ratio`` over the
+    reference's, weighted by the reference's ``share`` (bins where either ratio is NaN left out). 1: the same
+    pressure under a given column, whatever the columns each run holds; below 1: lower. It takes the run-up at the
+    wave probe out of a wet-time pressure deficit. Dimensionless; NaN where no bin has both."""
+    if not np.array_equal(candidate["column_lo_m"].values, reference["column_lo_m"].values):
+        raise ValueError("the two column profiles have different bins")
+    c, r = candidate["ratio"], reference["ratio"].drop_vars(["column_lo_m", "column_hi_m"])
+    c = c.drop_vars(["column_lo_m", "column_hi_m"])
+    w = reference["share"].drop_vars(["column_lo_m", "column_hi_m"]).where(np.isfinite(c) & np.isfinite(r), 0.0)
+    num = (w * (c / r).fillna(0.0)).sum("column_bin")
+    den = w.sum("column_bin")
+    res = (num / den).where(den > 0)
+    res.attrs = {"units": "1", "long_name": "pressure under the same column, relative to the reference"}
+    return res
+
 
 def cycle_peaks(p: xr.DataArray, period, t_start, n_cycles=9, *, dim="time") -> xr.DataArray:
     """Maximum pressure in each of ``n_cycles`` consecutive excitation periods.

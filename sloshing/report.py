@@ -112,7 +112,7 @@ FACTOR_COLUMNS = ("run", "change", "mean_peak_pa", "mean_peak_rel_error", "d_mea
                   "mean_pa", "mean_error_pa", "lag_s", "d_lag_s", "wet_fraction", "d_wet_fraction", "reference_wet_fraction",
                   "reference_alpha_wet_fraction", "rmse_pa", "lag_corrected_rmse_pa", "wall_time_s", "cost_ratio",
                   "work_ratio", "artificial_viscosity_m2_s", "wet_mean_pa", "reference_wet_mean_pa",
-                  "column_pressure_ratio", "reference_column_pressure_ratio")
+                  "column_pressure_vs_reference")
 
 
 def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None, column: str | None = None) -> str:
@@ -129,10 +129,10 @@ def factors_section(t: pd.DataFrame, figure: str, viscosity: str | None = None, 
         "each run's change from the base (mean-peak error as a fraction of the reference), <code>gap_closed</code> the "
         "share of the base's mean-peak gap the change removes (negative: widens it). Wet fraction: the share of the window "
         f"the gauge is under water by its total pressure (≥ ρ<sub>w</sub>g × {1e3 * _metrics.WET_DEPTH_M:g} mm), the "
-        "reference's also by its VOF fraction (α ≥ 0.5). <code>column_pressure_ratio</code>: the gauge's total pressure "
-        "over ρ<sub>w</sub>g times the water column above it at the nearest wave probe (columns ≥ "
-        f"{1e3 * _metrics.COLUMN_MIN_M:g} mm): the same ratio as the reference's puts a wet-time deficit in the run-up, "
-        "a lower one in the pressure under the column. Effects are measured at the base's operating point and add "
+        "reference's also by its VOF fraction (α ≥ 0.5). <code>column_pressure_vs_reference</code>: what the gauge "
+        "reads under the same water column at the nearest wave probe as the reference's, relative to it (the column "
+        "figure's ratios, weighted by the reference's shares): 1 puts a wet-time deficit in the run-up, below 1 in the "
+        "pressure under the column. Effects are measured at the base's operating point and add "
         "up only where the factors do not interact (sloshing/factors.py).</p>",
         _img(figure),
         (_img(viscosity) + '<p class="note">The same runs against the kinematic viscosity that each SPH run\'s '

@@ -174,6 +174,8 @@ def test_column_table_reads_each_run_against_its_own_column(tmp_path):
     assert plots.column_pressure(t.iloc[0:0], tmp_path / "e.png").stat().st_size > 0
     with pytest.raises(ValueError, match="2 probe files"):
         campaign.column_table(comp, paths[:2])
-    # the comparison table carries the scalar ratio (columns >= COLUMN_MIN_M) for runs with wave probes
-    d = campaign.describe(probes.open(paths[1]), 1.0, 3.0, 1 / F)
-    assert float(d.set_index("probe").loc["P1", "column_pressure_ratio"]) == pytest.approx(0.6)
+    # the comparison table: the pressure under the same column relative to the reference's, for runs with wave probes
+    d = campaign.compare_pair(probes.open(paths[1]), probes.open(paths[0]), 1.0, 3.0, 1 / F).set_index("probe")
+    assert float(d.loc["P1", "column_pressure_vs_reference"]) == pytest.approx(0.6)
+    assert "column_pressure_vs_reference" not in campaign.compare_pair(probes.open(paths[2]), probes.open(paths[0]),
+                                                                      1.0, 3.0, 1 / F)

@@ -635,3 +635,15 @@ def test_column_pressure_ratio_known_answer():
     assert np.isnan(float(M.column_pressure_ratio(P, _da(t, np.full(t.size, 0.005)), 0.0, 11.0, rho_g)[0]))
     with pytest.raises(ValueError, match="increasing"):
         M.column_pressure_profile(P, C, 0.0, 11.0, rho_g, edges_m=(0.03, 0.01))
+
+
+def test_column_pressure_vs_reference_weights_the_references_shares():
+    """Bins 1, 2: the candidate reads 0.5 and 0.8 of the reference's ratio; the reference holds them 0.3 and 0.1 of
+    the window; a bin the candidate never reaches (NaN) is left out: (0.3 x 0.5 + 0.1 x 0.8) / 0.4."""
+    bins = {"column_lo_m": ("column_bin", [0.01, 0.02, 0.03]), "column_hi_m": ("column_bin", [0.02, 0.03, 0.04])}
+    ref = xr.Dataset({"ratio": ("column_bin", [1.6, 1.0, 0.6]), "share": ("column_bin", [0.3, 0.1, 0.2])}, coords=bins)
+    cand = xr.Dataset({"ratio": ("column_bin", [0.8, 0.8, np.nan]), "share": ("column_bin", [0.5, 0.1, 0.0])}, coords=bins)
+    assert float(M.column_pressure_vs_reference(cand, ref)) == pytest.approx((0.3 * 0.5 + 0.1 * 0.8) / 0.4)
+    assert float(M.column_pressure_vs_reference(ref, ref)) == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="different bins"):
+        M.column_pressure_vs_reference(cand.assign_coords(column_lo_m=("column_bin", [0.0, 0.02, 0.03])), ref)
