@@ -220,8 +220,13 @@ campaigns:
          candidates: [of-6mm, of-4mm, sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc,
                       sph-offset1.0h, sph-offset2.0h, sph-air, sph-dp0.8mm, sph-dp0.8mm-alpha0.01,
                       sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]}
+      # the same window against the 2 mm mesh (issue #13 item 3: does the reference move from 3 to 2 mm?)
+      - {name: p25-sway-2mm, reference: of-2mm, window_s: [10.5, 18.0],
+         candidates: [of-4mm, of-3mm, sph-base, sph-accurate, sph-alpha0.01, sph-dp0.8mm, sph-dp0.8mm-alpha0.01,
+                      sph-dp0.8mm-accurate]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
+      p25-sway-2mm: [of-4mm, of-3mm, of-2mm]
     sph_batches:
       gpu-gap-fine: [sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc, sph-offset1.0h,
                      sph-offset2.0h, sph-air, sph-dp0.8mm]
