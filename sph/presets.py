@@ -25,7 +25,7 @@ EVIDENCE: dict[str, str] = {
              "(+0.47 ... +0.66 % at 60, tests/test_sph_sway.py), and a larger density variation (Mach 0.07 at 1 m/s). "
              "Again at dp 1.6 mm (campaign gap-fine, docs/results/gap-fine/factors_p25-sway.csv, base = paper, P1 over "
              "10.5-18 s): mean peak -8.9 % against the paper's -40.0 %, lag 90 against 184 ms, RMSE 127 against 169 Pa, "
-             "0.35 x the particle-steps. "
+             "0.35 x the particle-steps; at dp 0.8 mm +7.4 % against -23.4 %, 73 against 133 ms, 120 against 154 Pa. "
              "Violent rolls (8.66 deg, dp 5 mm, docs/results/hard): stable 35 s in both; P1 mean peak over 15-35 s "
              "-3 % of interFoam 4 mm's in the p25 roll (paper: -60 %), but +214 % in the p50 roll"),
     "accurate": ("campaign gap, run sph-a0.01-fourtakas against sph-base (= fast), same work: RMSE 104 against 127 Pa, "
@@ -36,7 +36,10 @@ EVIDENCE: dict[str, str] = {
                  "gap-fine, base = paper, P1 over 10.5-18 s, docs/results/gap-fine/factors_p25-sway.csv): mean peak "
                  "+0.5 % against the paper's -40.0 %, lag 39 against 184 ms, RMSE 90 against 169 Pa, wet 43 % of the "
                  "window (interFoam 46 %), W1 elevation 28 against 140 ms late, at 0.35 x the particle-steps; "
-                 "alpha 0.01 alone at the paper's coefsound 60: +0.6 %, 61 ms, 110 Pa at 1.0 x"),
+                 "alpha 0.01 alone at the paper's coefsound 60: +0.6 %, 61 ms, 110 Pa at 1.0 x. At dp 0.8 mm (same "
+                 "campaign and window): mean peak +14.2 % (the paper's setting at 0.8 mm -23.4 %), lag 36 against "
+                 "133 ms, RMSE 83 against 154 Pa at 2.34 against 6.71 x the 1.6 mm base's particle-steps; alpha 0.01 "
+                 "alone at 0.8 mm overshoots, +29.0 %"),
 }
 
 

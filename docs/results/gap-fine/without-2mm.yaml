@@ -1,5 +1,6 @@
-# campaign gap-fine with its comparison restricted to the runs made on 2026-12-24 (the dp 0.8 mm
-# alpha 0.01 and accurate runs, batch gpu-gap-fine-0.8mm, are still to run): snakemake --configfile <this>
+# campaign gap-fine with only its p25-sway comparison (against interFoam 3 mm): the p25-sway-2mm comparison's
+# reference, interFoam 2 mm, has not reached 18 s on this box (its time step collapsed after 13 s, 2026-12-24):
+# snakemake <targets> --configfile workflow/config/config.yaml <this>
 campaigns:
   gap-fine:
     comparisons:
@@ -22,3 +23,6 @@ campaigns:
       - sph-offset2.0h
       - sph-air
       - sph-dp0.8mm
+      - sph-dp0.8mm-alpha0.01
+      - sph-dp0.8mm-accurate
+      - sph-dp0.8mm-cs20
