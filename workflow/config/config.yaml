@@ -196,8 +196,6 @@ campaigns:
       of-6mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
       of-4mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
       of-3mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
-      # the reference's finest mesh (issue #13: the 4/3/2 mm series, ratios 1.33 and 1.5)
-      of-2mm:        {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002, end_time_s: 18.0, settle_s: 0.5}
       sph-base:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5}
       sph-cs20:      {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20}}
       sph-accurate:  {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
@@ -220,13 +218,8 @@ campaigns:
          candidates: [of-6mm, of-4mm, sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc,
                       sph-offset1.0h, sph-offset2.0h, sph-air, sph-dp0.8mm, sph-dp0.8mm-alpha0.01,
                       sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]}
-      # the same window against the 2 mm mesh (issue #13 item 3: does the reference move from 3 to 2 mm?)
-      - {name: p25-sway-2mm, reference: of-2mm, window_s: [10.5, 18.0],
-         candidates: [of-4mm, of-3mm, sph-base, sph-accurate, sph-alpha0.01, sph-dp0.8mm, sph-dp0.8mm-alpha0.01,
-                      sph-dp0.8mm-accurate]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
-      p25-sway-2mm: [of-4mm, of-3mm, of-2mm]
     sph_batches:
       gpu-gap-fine: [sph-base, sph-cs20, sph-accurate, sph-alpha0.01, sph-fourtakas, sph-mdbc, sph-offset1.0h,
                      sph-offset2.0h, sph-air, sph-dp0.8mm]
