@@ -8,6 +8,8 @@
 [--xlim S E] [--probes P1 P2]``  pressure (and wave-probe) histories of probe files, overlaid
 ``python -m sloshing speed-error <comparison.csv> [...] --out fig.png [--table t.csv]``  wall time against error
 ``python -m sloshing viscosity <factors.csv> --out fig.png``  a factor table's errors against each SPH run's artificial viscosity
+``python -m sloshing column <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
+[--probe P1]``  what a gauge reads per water column above it at the nearest wave probe, run by run
 """
 
 from __future__ import annotations
@@ -176,6 +178,38 @@ def viscosity_figure(table_csv: str, out: str) -> None:
     print(f"wrote {out}")
 
 
+def column_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
+                  table_out: str | None) -> None:
+    """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
+    ``window`` (s) at ``probe``, as a table (CSV, default <out> with .csv) and sloshing.plots.column_pressure's
+    figure, each written whole or not at all; files without wave probes are named and left out."""
+    from pathlib import Path
+
+    from sloshing import campaign, outputs, plots, probes
+
+    if Path(out).suffix.lower() != ".png":
+        raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
+    names = names or [Path(f).stem for f in files]
+    if len(names) != len(files):
+        raise ValueError(f"--names: {len(names)} name(s) for {len(files)} file(s)")
+    if len(set(names)) != len(names):
+        raise ValueError(f"--names must be unique (the file names repeat: give --names): {', '.join(names)}")
+    table_out = table_out or str(Path(out).with_suffix(".csv"))
+    for t in (out, table_out):
+        outputs.check_target(t)
+    bare = [n for n, f in zip(names, files) if not probes.has_elevation(probes.open(f))]
+    if names[0] in bare:
+        raise ValueError(f"the reference {files[0]} has no wave probes (elevation_m): no column to read it against")
+    comp = {"name": "column", "reference": names[0], "candidates": names[1:], "window_s": [float(v) for v in window]}
+    t = campaign.column_table(comp, list(files), probe=probe)
+    with outputs.replacing(table_out) as tmp:
+        t.to_csv(tmp, index=False)
+    plots.column_pressure(t, out, reference=names[0])
+    if bare:
+        print(f"left out (no wave probes): {', '.join(bare)}")
+    print(f"wrote {out} and {table_out}")
+
+
 def stability(probe_files: list[str], out: str | None) -> None:
     """The stability table (sloshing.status.gather) of the runs whose probe files are given, each named by its
     own status record; to ``out`` (CSV, written whole or not at all) or printed."""
@@ -276,6 +310,14 @@ def main(argv: list[str] | None = None) -> int:
                                          "table (rule factors' results/<campaign>/factors/<comparison>.csv)")
     v.add_argument("table", help="factor table (CSV)")
     v.add_argument("--out", required=True, help="figure (PNG)")
+    q = sub.add_parser("column", help="what a gauge reads per water column above it at the nearest wave probe, bin "
+                                      "by bin, for probe files with wave probes (the first file is the reference)")
+    q.add_argument("files", nargs="+", help="probe files: the reference first")
+    q.add_argument("--window", type=float, nargs=2, required=True, metavar=("S", "E"), help="window (s)")
+    q.add_argument("--probe", default="P1", help="the gauge (default P1)")
+    q.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
+    q.add_argument("--out", required=True, help="figure (PNG)")
+    q.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
                                          "probe files (rule stability's, for a subset of a campaign)")
     b.add_argument("probes", nargs="+", help="probe files (results/<campaign>/<solver>/<run>/probes.nc)")
@@ -320,6 +362,8 @@ def main(argv: list[str] | None = None) -> int:
             speed_error_figure(args.metrics, args.out, args.table)
         elif args.cmd == "viscosity":
             viscosity_figure(args.table, args.out)
+        elif args.cmd == "column":
+            column_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
         elif args.cmd == "metrics":
             from sloshing import campaign, probes
 

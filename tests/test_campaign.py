@@ -179,3 +179,26 @@ def test_column_table_reads_each_run_against_its_own_column(tmp_path):
     assert float(d.loc["P1", "column_pressure_vs_reference"]) == pytest.approx(0.6)
     assert "column_pressure_vs_reference" not in campaign.compare_pair(probes.open(paths[2]), probes.open(paths[0]),
                                                                       1.0, 3.0, 1 / F)
+
+
+def test_column_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, capsys):
+    """``python -m sloshing column``: the reference first; a candidate without wave probes is named and left out;
+    a reference without them, a non-PNG figure name or a wrong number of names is a one-line error (exit 2) that
+    writes nothing."""
+    from sloshing import cli
+
+    ref, low = _write_column(tmp_path / "ref.nc", 1.0), _write_column(tmp_path / "low.nc", 0.6, solver="sph")
+    bare = _write(tmp_path / "bare.nc", 100.0)
+    out = tmp_path / "c.png"
+    assert cli.main(["column", ref, low, bare, "--window", "1", "3", "--out", str(out)]) == 0
+    assert "left out (no wave probes): bare" in capsys.readouterr().out
+    t = pd.read_csv(tmp_path / "c.csv")
+    assert t[t.column_lo_m == 0.020].set_index("run").loc["low", "ratio"] == pytest.approx(0.6)
+    for argv, msg in (([bare, ref], "the reference"), ([ref, low, "--names", "a"], "--names"),
+                      ([ref, low, "--out", str(tmp_path / "x.svg")], "PNG")):
+        if "--out" not in argv:
+            argv = [*argv, "--out", str(tmp_path / "bad.png")]
+        with pytest.raises(SystemExit) as e:
+            cli.main(["column", *argv, "--window", "1", "3"])
+        assert e.value.code == 2 and msg in capsys.readouterr().err
+    assert not (tmp_path / "bad.png").exists() and not (tmp_path / "bad.csv").exists()
