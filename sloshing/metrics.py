@@ -29,6 +29,9 @@ applies them and the RMSE to the wave-probe elevation ``elevation_m`` of two
 probe files (``sloshing.probes``, contract version 3). :func:`wet_fraction` is the
 share of a window during which a gauge is under water, judged by its total
 pressure (any solver) or, where a VOF solver records it, its volume fraction.
+:func:`column_pressure_profile` reads a gauge's total pressure against the water
+column above it at the nearest wave probe, bin by column height, and
+:func:`column_pressure_vs_reference` compares two runs' readings bin by bin.
 
 Conventions (all functions)
 ---------------------------
@@ -657,9 +660,9 @@ def wet_fraction(p_total: xr.DataArray, t_start, t_end, threshold, *, dim="time"
 
 
 COLUMN_MIN_M = 10.0e-3
-"""The shallowest water column over a gauge that :func:`column_pressure_ratio` counts by default: two SPH kernel
-supports at dp 1.6 mm (2h = 2 x 1.2 sqrt(2) x 1.6 mm = 5.4 mm) and three 3 mm cells, so that both solvers
-resolve the column, and seven times :data:`WET_DEPTH_M`, so that the gauge is wet [m]"""
+"""The shallowest water column over a gauge that :func:`column_pressure_ratio` counts by default: nearly twice the
+SPH kernel's reach 2h at dp 1.6 mm (2h = 2 x 1.2 sqrt(2) x 1.6 mm = 5.4 mm) and three 3 mm cells, so that both
+solvers resolve the column, and ten times :data:`WET_DEPTH_M`, so that the gauge is wet [m]"""
 
 
 def column_pressure_ratio(p_total: xr.DataArray, column_m: xr.DataArray, t_start, t_end, rho_g, *,
@@ -684,10 +687,10 @@ def column_pressure_ratio(p_total: xr.DataArray, column_m: xr.DataArray, t_start
     return _finish(res, p_total, "total pressure over the hydrostatic pressure of the column above", units="1")
 
 
-COLUMN_BIN_EDGES_M = (0.005, 0.010, 0.015, 0.020, 0.030, 0.045, 0.070)
+COLUMN_BIN_EDGES_M = (0.005, 0.010, 0.015, 0.020, 0.030, 0.045, 0.125)
 """Column-height bins of :func:`column_pressure_profile` [m]: 5 mm wide where the columns over P1 of the 25 % fill
-are shallow and the gauge most often wet, wider up to 70 mm, above the tallest column at 10 mm from the wall in
-the gap-fine runs (65 mm)"""
+are shallow and the gauge most often wet, wider above; the last bin ends at 125 mm, the top of the tank's wave-probe
+lines (z = 0.17 m) above P1 (z = 0.045 m), so that every column a line can report lies in a bin"""
 
 
 def _column_share_np(column_m, t, lo_m, hi_m, t_start=None, t_end=None):
@@ -719,6 +722,7 @@ def column_pressure_profile(p_total: xr.DataArray, column_m: xr.DataArray, t_sta
                       "share": xr.concat(share, dim="column_bin").assign_attrs(units="1", long_name="share of the window")})
     return out.assign_coords(column_lo_m=("column_bin", e[:-1]), column_hi_m=("column_bin", e[1:]))
 
+
 def column_pressure_vs_reference(candidate: xr.Dataset, reference: xr.Dataset) -> xr.DataArray:
     """What a candidate's gauge reads under the same water column as the reference's, relative to it: the mean over
     the column bins of two :func:`column_pressure_profile` results of the candidate's ``ratio`` over the
@@ -727,9 +731,9 @@ def column_pressure_vs_reference(candidate: xr.Dataset, reference: xr.Dataset) -
     wave probe out of a wet-time pressure deficit. Dimensionless; NaN where no bin has both."""
     if not np.array_equal(candidate["column_lo_m"].values, reference["column_lo_m"].values):
         raise ValueError("the two column profiles have different bins")
-    c, r = candidate["ratio"], reference["ratio"].drop_vars(["column_lo_m", "column_hi_m"])
-    c = c.drop_vars(["column_lo_m", "column_hi_m"])
-    w = reference["share"].drop_vars(["column_lo_m", "column_hi_m"]).where(np.isfinite(c) & np.isfinite(r), 0.0)
+    bins = ["column_lo_m", "column_hi_m"]
+    c, r = candidate["ratio"].drop_vars(bins), reference["ratio"].drop_vars(bins)
+    w = reference["share"].drop_vars(bins).where(np.isfinite(c) & np.isfinite(r), 0.0)
     num = (w * (c / r).fillna(0.0)).sum("column_bin")
     den = w.sum("column_bin")
     res = (num / den).where(den > 0)
