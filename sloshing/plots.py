@@ -31,6 +31,14 @@ def _save(fig, path: str | Path) -> Path:
     return Path(path)
 
 
+def _note_figure(path: str | Path, text: str, figsize=(6, 2)) -> Path:
+    """A figure that only says why there is nothing to draw (a rule's output must exist all the same)."""
+    fig, ax = plt.subplots(figsize=figsize)
+    ax.text(0.5, 0.5, text, ha="center", transform=ax.transAxes)
+    ax.set_axis_off()
+    return _save(fig, path)
+
+
 def section(scene: Scene, path: str | Path) -> Path:
     """The tank section with the calm fill, the gauges (and their inward normals), the roll axis."""
     poly = scene.section_polygon()
@@ -133,10 +141,7 @@ def speed_vs_error(table: pd.DataFrame, path: str | Path, probes=None) -> Path:
     comps = list(dict.fromkeys(t["comparison"])) if "comparison" in t and len(t) else []
     comps = [c for c in comps if (t[(t["comparison"] == c)]["role"] == "candidate").any()]   # no empty rows
     if not comps or not gauges or not errors:
-        fig, ax = plt.subplots(figsize=(6, 3))
-        ax.text(0.5, 0.5, "no candidate runs in this campaign", ha="center", transform=ax.transAxes)
-        ax.set_axis_off()
-        return _save(fig, path)
+        return _note_figure(path, "no candidate runs in this campaign", figsize=(6, 3))
     ncol = len(gauges) * len(errors)
     fig, axes = plt.subplots(len(comps), ncol, figsize=(3.6 * ncol, 3.1 * len(comps)), squeeze=False)
     colour = {"GPU": "C3", "CPU": "C0"}
@@ -403,11 +408,7 @@ def viscosity_effects(table: pd.DataFrame, path: str | Path, empty_ok: bool = Fa
     if t.empty:
         if not empty_ok:
             raise ValueError("no run of the table has an artificial viscosity (SPH runs' probe attributes)")
-        fig, ax = plt.subplots(figsize=(6, 2))
-        ax.text(0.5, 0.5, "no SPH run in this comparison: no artificial viscosity to draw", ha="center",
-                transform=ax.transAxes)
-        ax.set_axis_off()
-        return _save(fig, path)
+        return _note_figure(path, "no SPH run in this comparison: no artificial viscosity to draw")
     waves = [c for c in t.columns if c.startswith("elevation_lag_") and c.endswith("_s") and t[c].notna().any()]
     panels = ([("lag_s", 1e3, f"{t['probe'].iloc[0]} lag (ms, + = late)")]
               + [(c, 1e3, f"{c.removeprefix('elevation_lag_').removesuffix('_s')} elevation lag (ms)") for c in waves]
@@ -448,11 +449,7 @@ def column_pressure(table: pd.DataFrame, path: str | Path, reference: str | None
     the share of the window the column spends in each bin (right). ``reference``: the run drawn in black. A table
     without rows (no run with wave probes) gives a panel that says so."""
     if table.empty:
-        fig, ax = plt.subplots(figsize=(6, 2))
-        ax.text(0.5, 0.5, "no run of this comparison has wave probes: no column to read the gauge against",
-                ha="center", transform=ax.transAxes)
-        ax.set_axis_off()
-        return _save(fig, path)
+        return _note_figure(path, "no run of this comparison has wave probes: no column to read the gauge against")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     runs = list(dict.fromkeys(table["run"]))
     cmap = plt.get_cmap("tab20")
