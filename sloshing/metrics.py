@@ -317,20 +317,33 @@ def _split_mean_np(x, wet_by, t, threshold, t_start=None, t_end=None, wet=True):
     return np.where(bad, np.nan, out)
 
 
+def _column_weights(column_m, t, lo_m, hi_m, t_start, t_end):
+    """The sample-and-hold weights of ``[t_start, t_end]`` (each sample's interval to the next one, s) and whether
+    ``lo_m <= column_m < hi_m`` over it (NaN columns, a dry or full line: never); also the windowed column."""
+    cw, tw = _windowed(column_m, t, t_start, t_end, "column window")
+    with np.errstate(invalid="ignore"):
+        use = np.isfinite(cw[..., :-1]) & (cw[..., :-1] >= lo_m) & (cw[..., :-1] < hi_m)
+    return cw[..., :-1], np.diff(tw), use
+
+
 def _column_ratio_np(p_total, column_m, t, rho_g, lo_m, hi_m=np.inf, t_start=None, t_end=None):
     """Sample-and-hold time mean of ``p_total`` over the time mean of ``rho_g column_m``, both over the part of
-    ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (NaN columns: a dry or full line, left out); NaN
-    where that part is empty or a pressure in it is NaN."""
-    pw, tw = _windowed(p_total, t, t_start, t_end, "column window")
-    cw, _ = _windowed(column_m, t, t_start, t_end, "column window")
-    c, p, w = cw[..., :-1], pw[..., :-1], np.diff(tw)
-    with np.errstate(invalid="ignore"):
-        use = np.isfinite(c) & (c >= lo_m) & (c < hi_m)
+    ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (:func:`_column_weights`); NaN where that part is empty
+    or a pressure in it is NaN."""
+    pw, _ = _windowed(p_total, t, t_start, t_end, "column window")
+    c, w, use = _column_weights(column_m, t, lo_m, hi_m, t_start, t_end)
+    p = pw[..., :-1]
     weight = use * w
     with np.errstate(invalid="ignore", divide="ignore"):
         out = (np.where(use, p, 0.0) * weight).sum(axis=-1) / (rho_g * (np.where(use, c, 0.0) * weight).sum(axis=-1))
     bad = (weight.sum(axis=-1) <= 0) | (np.isnan(p) & use).any(axis=-1)
     return np.where(bad, np.nan, out)
+
+
+def _column_share_np(column_m, t, lo_m, hi_m, t_start=None, t_end=None):
+    """Sample-and-hold share of ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (:func:`_column_weights`)."""
+    _, w, use = _column_weights(column_m, t, lo_m, hi_m, t_start, t_end)
+    return (use * w).sum(axis=-1) / w.sum()
 
 
 def split_mean_pressure(p: xr.DataArray, p_total: xr.DataArray, t_start, t_end, threshold, *, wet: bool = True,
@@ -693,15 +706,6 @@ are shallow and the gauge most often wet, wider above; the last bin ends at 125 
 lines (z = 0.17 m) above P1 (z = 0.045 m), so that every column a line can report lies in a bin"""
 
 
-def _column_share_np(column_m, t, lo_m, hi_m, t_start=None, t_end=None):
-    """Sample-and-hold share of ``[t_start, t_end]`` with ``lo_m <= column_m < hi_m`` (NaN: neither)."""
-    cw, tw = _windowed(column_m, t, t_start, t_end, "column window")
-    w = np.diff(tw)
-    with np.errstate(invalid="ignore"):
-        use = np.isfinite(cw[..., :-1]) & (cw[..., :-1] >= lo_m) & (cw[..., :-1] < hi_m)
-    return (use * w).sum(axis=-1) / w.sum()
-
-
 def column_pressure_profile(p_total: xr.DataArray, column_m: xr.DataArray, t_start, t_end, rho_g, *,
                             edges_m=COLUMN_BIN_EDGES_M, dim="time") -> xr.Dataset:
     """:func:`column_pressure_ratio` in each column bin ``[edges_m[k], edges_m[k+1])`` (m), as ``ratio``, with
@@ -731,9 +735,8 @@ def column_pressure_vs_reference(candidate: xr.Dataset, reference: xr.Dataset) -
     wave probe out of a wet-time pressure deficit. Dimensionless; NaN where no bin has both."""
     if not np.array_equal(candidate["column_lo_m"].values, reference["column_lo_m"].values):
         raise ValueError("the two column profiles have different bins")
-    bins = ["column_lo_m", "column_hi_m"]
-    c, r = candidate["ratio"].drop_vars(bins), reference["ratio"].drop_vars(bins)
-    w = reference["share"].drop_vars(bins).where(np.isfinite(c) & np.isfinite(r), 0.0)
+    c, r = candidate["ratio"], reference["ratio"]
+    w = reference["share"].where(np.isfinite(c) & np.isfinite(r), 0.0)
     num = (w * (c / r).fillna(0.0)).sum("column_bin")
     den = w.sum("column_bin")
     res = (num / den).where(den > 0)
