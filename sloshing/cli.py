@@ -182,10 +182,10 @@ def column_figure(files: list[str], names: list[str] | None, window: tuple[float
                   table_out: str | None) -> None:
     """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
     ``window`` (s) at ``probe``, as a table (CSV, default <out> with .csv) and sloshing.plots.column_pressure's
-    figure, each written whole or not at all; files without wave probes are named and left out."""
+    figure, each written whole or not at all; files without wave probes (or the gauge) are named and left out."""
     from pathlib import Path
 
-    from sloshing import campaign, outputs, plots, probes
+    from sloshing import campaign, outputs, plots
 
     if Path(out).suffix.lower() != ".png":
         raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
@@ -197,16 +197,17 @@ def column_figure(files: list[str], names: list[str] | None, window: tuple[float
     table_out = table_out or str(Path(out).with_suffix(".csv"))
     for t in (out, table_out):
         outputs.check_target(t)
-    bare = [n for n, f in zip(names, files) if not probes.has_elevation(probes.open(f))]
-    if names[0] in bare:
-        raise ValueError(f"the reference {files[0]} has no wave probes (elevation_m): no column to read it against")
     comp = {"name": "column", "reference": names[0], "candidates": names[1:], "window_s": [float(v) for v in window]}
-    t = campaign.column_table(comp, list(files), probe=probe)
+    t = campaign.column_table(comp, list(files), probe=probe)   # a run without wave probes or the gauge: no rows
+    bare = [n for n in names if n not in set(t["run"])]
+    if names[0] in bare:
+        raise ValueError(f"the reference {files[0]} has no wave probes (elevation_m) or no gauge {probe}: "
+                         "no column to read it against")
     with outputs.replacing(table_out) as tmp:
         t.to_csv(tmp, index=False)
     plots.column_pressure(t, out, reference=names[0])
     if bare:
-        print(f"left out (no wave probes): {', '.join(bare)}")
+        print(f"left out (no wave probes or no gauge {probe}): {', '.join(bare)}")
     print(f"wrote {out} and {table_out}")
 
 

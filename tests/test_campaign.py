@@ -191,7 +191,7 @@ def test_column_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, caps
     bare = _write(tmp_path / "bare.nc", 100.0)
     out = tmp_path / "c.png"
     assert cli.main(["column", ref, low, bare, "--window", "1", "3", "--out", str(out)]) == 0
-    assert "left out (no wave probes): bare" in capsys.readouterr().out
+    assert "left out (no wave probes or no gauge P1): bare" in capsys.readouterr().out
     t = pd.read_csv(tmp_path / "c.csv")
     assert t[t.column_lo_m == 0.020].set_index("run").loc["low", "ratio"] == pytest.approx(0.6)
     for argv, msg in (([bare, ref], "the reference"), ([ref, low, "--names", "a"], "--names"),
