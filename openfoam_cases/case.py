@@ -246,6 +246,7 @@ class CasePlan:
     motion: object  # sloshing.motion.MotionSeries driving the mesh
     level_points: tuple = ()  # (x, y, z) m: the pressure-level probes in the top cell row, pRefPoint first
     snapshots_s: tuple = ()  # the scene's snapshot instants (s) within the end time, sorted (module docstring)
+    interior_gauges: tuple = ()  # names of the gauges that are points in the water (cell probes, not wall faces)
 
     @property
     def L(self) -> float:
@@ -261,13 +262,14 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
         raise CaseError(f"end time must be positive, got {end} s")
     poly = np.asarray(scene.section_polygon(), float)
     d = float(scene.fill_depth_m)
-    # gauges must be on the wall (scene.gauge_normal raises a one-line SceneError otherwise)
+    # wall gauges must be on the wall (scene.gauge_normal raises a one-line SceneError otherwise)
     for g in scene.gauges:
-        scene.gauge_normal(g.name)
+        if not g.interior:
+            scene.gauge_normal(g.name)
         if s.dim == 3 and abs(g.y_m) > scene.tank.length_m / 2 + 1e-9:
             raise CaseError(f"gauge {g.name} at y={g.y_m} m is outside the tank length {scene.tank.length_m} m")
     mp = omesh.plan(
-        poly, s.cell_m, fill_depth_m=d, gauges_xz=[(g.x_m, g.z_m) for g in scene.gauges], dim=s.dim,
+        poly, s.cell_m, fill_depth_m=d, gauges_xz=[(g.x_m, g.z_m) for g in scene.gauges if not g.interior], dim=s.dim,
         length_m=scene.tank.length_m, layout=s.mesh_layout,
     )
     if mp.n_cells in (3, 6, 9):
@@ -302,6 +304,7 @@ def plan_case(scene: Scene, settings: CaseSettings | None = None, *, motion=None
         wave_lines=wave_lines(scene, poly, mp, y_ref),
         z_ref_m=z_ref, x_ref_m=x_ref, y_ref_m=y_ref, p_ref_pa=p_ref, motion=ms, level_points=level_points,
         snapshots_s=tuple(sorted({t for t in snaps if t <= end * (1 + 1e-12)})),  # later ones: never reached
+        interior_gauges=tuple(g.name for g in scene.gauges if g.interior),
     )
 
 
@@ -331,19 +334,23 @@ def _cell_probes(L: float, points, fields: list[str], every_s: float | None = No
 
 def _function_objects(cp: CasePlan) -> dict:
     L = cp.L
-    functions: dict = {
-        "gaugePressure": {
+    wall = [pt for n, pt in zip(cp.gauge_names, cp.gauge_points) if n not in cp.interior_gauges]
+    inner = [pt for n, pt in zip(cp.gauge_names, cp.gauge_points) if n in cp.interior_gauges]
+    functions: dict = {}
+    if wall:
+        functions["gaugePressure"] = {
             "type": "patchProbes",
             "libs": ['"libsampling.so"'],
             "patches": ["walls"],
             "fixedLocations": False,
             # alpha.water on the same faces (zeroGradient: the wall cell's value): the gauge's wet fraction
             "fields": ["p", "alpha.water"],
-            "probeLocations": [[L * c for c in pt] for pt in cp.gauge_points],
+            "probeLocations": [[L * c for c in pt] for pt in wall],
             "writeControl": "timeStep",
             "writeInterval": 1,
         }
-    }
+    if inner:                # points in the water: the value of the cell holding each (probes module doc)
+        functions["interiorPressure"] = _cell_probes(L, inner, ["p", "alpha.water"])
     if cp.level_points:      # module doc, "Pressure reference"
         functions["pressureLevel"] = _cell_probes(L, cp.level_points, ["p", "alpha.water"])
     cols = cp.elevation
@@ -624,6 +631,8 @@ def case_meta(cp: CasePlan) -> dict:
                  "generator": "openfoam_cases" if mp.layout == "hybrid" else "blockMesh"},
         "gauges": list(cp.gauge_names),
         "gauge_points": [list(p) for p in cp.gauge_points],
+        # only where the scene has some: a case without keeps the metadata it always had
+        **({"interior_gauges": list(cp.interior_gauges)} if cp.interior_gauges else {}),
         "elevation": cp.elevation,
         "wave_lines": cp.wave_lines,
         "p_ref_pa": cp.p_ref_pa,

@@ -24,6 +24,13 @@ package docstring): the total pressure relative to the calm free-surface pressur
 relative to: ``run.to_dataset``), which ``sloshing.probes.make_dataset`` turns into the
 hydrodynamic pressure by subtracting ``scene.calm_pressure_pa(z_gauge, phases=2)``.
 
+Interior gauges (``sloshing.scene.Gauge.interior``: points in the water, off the walls): a cell ``probes``
+function object ``interiorPressure`` samples ``p`` and ``alpha.water`` of the cell holding each point (v1912
+``probes``: the cell value, no interpolation), written every time step like the wall gauges; its columns go back
+into the scene's gauge order. The cell centre lies up to half a cell from the point: at rest that is up to
+rho g cell/2 (15 Pa at 3 mm) vertically, unless the point's height is a cell-row centre (a wall gauge at the same
+height puts a one-cell band there, ``mesh.py``).
+
 The same ``patchProbes`` also samples ``alpha.water`` on the gauge faces (``zeroGradient`` on the
 walls, so the wall cell's volume fraction): ``gauge_alpha(time, probe)`` in the dataset, the
 gauge's wet fraction (0 dry, 1 wet), an interFoam extra beside the contract.
@@ -208,6 +215,26 @@ def case_level_offset_pa(case_dir: str | Path, meta: dict, t: np.ndarray, name: 
     return off, src, p.shape[1]
 
 
+def _gauge_samples(case_dir: str | Path, meta: dict, field: str) -> tuple[np.ndarray, np.ndarray]:
+    """(time, values (n, gauges)) of ``field`` at every gauge in ``meta["gauges"]`` order: the wall gauges from
+    ``gaugePressure`` (patchProbes), the interior ones from ``interiorPressure`` (cell probes), the latter on the
+    former's times (module doc)."""
+    names = list(meta["gauges"])
+    inner = set(meta.get("interior_gauges", ()))
+    wall_cols = [i for i, n in enumerate(names) if n not in inner]
+    inner_cols = [i for i, n in enumerate(names) if n in inner]
+    parts = []
+    if wall_cols:
+        parts.append((wall_cols, *read_probe_dir(case_dir, "gaugePressure", field, len(wall_cols))))
+    if inner_cols:
+        parts.append((inner_cols, *read_probe_dir(case_dir, "interiorPressure", field, len(inner_cols))))
+    t = parts[0][1]
+    out = np.empty((len(t), len(names)))
+    for cols, tk, vk in parts:
+        out[:, cols] = on_times(t, tk, vk)
+    return t, out
+
+
 def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = True) -> dict:
     """Gauge pressure (Pa, total: p at the face, with the pressure level corrected while pRefPoint is wet:
     ``level_offset_pa``), wall-column and wave-probe elevations (m) from a case.
@@ -217,8 +244,7 @@ def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = 
     ``require_waves`` is False (a run stopped before its first sample: ``run.partial_dataset``).
     """
     L = float(meta["settings"].get("length_scale", 1.0))
-    names = meta["gauges"]
-    t, p = read_probe_dir(case_dir, "gaugePressure", "p", len(names))
+    t, p = _gauge_samples(case_dir, meta, "p")
     out = {"time_s": t, "p_total_pa": p / (L * L)}
     if meta.get("level_points"):       # cases written before 2026-12-22 have none: interFoam's level as it stands
         try:
@@ -230,7 +256,7 @@ def read_case_probes(case_dir: str | Path, meta: dict, *, require_waves: bool = 
             out.update(level_offset_pa=off, level_source=src)
             out["p_total_pa"] = out["p_total_pa"] + off[:, None]
     try:  # cases written before the gauges sampled alpha.water have no such file
-        ta, a = read_probe_dir(case_dir, "gaugePressure", "alpha.water", len(names))
+        ta, a = _gauge_samples(case_dir, meta, "alpha.water")
         out["gauge_alpha"] = np.clip(on_times(t, ta, a), 0.0, 1.0)
     except ProbeReadError:
         pass

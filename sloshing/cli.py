@@ -99,8 +99,8 @@ def check(name_or_path: str, end_time_s: float | None = None) -> None:
           f"(run 0..{s.end_time_s:g} s), max |x| {abs(ms.x_m).max() * 1e3:.3g} mm, "
           f"max |theta| {math.degrees(abs(ms.theta_rad).max()):.3g} deg")
     for g in s.gauges:
-        n = s.gauge_normal(g.name)
-        print(f"  {g.name}: x={g.x_m} z={g.z_m} m, inward normal ({n[0]:.3f}, {n[1]:.3f}), "
+        where = "interior point" if g.interior else "inward normal ({:.3f}, {:.3f})".format(*s.gauge_normal(g.name))
+        print(f"  {g.name}: x={g.x_m} z={g.z_m} m, {where}, "
               f"calm pressure {s.calm_pressure_pa(g.z_m, 1):.1f} Pa (water only) / {s.calm_pressure_pa(g.z_m, 2):.2f} Pa (with air)")
     print(f"OK: {s.name} passes every scene check a solver run makes")
 

@@ -48,6 +48,9 @@ def section(scene: Scene, path: str | Path) -> Path:
     closed = np.vstack([poly, poly[:1]])
     ax.plot(closed[:, 0], closed[:, 1], "k-", lw=2)
     for g in scene.gauges:
+        if g.interior:   # a point in the water: no wall normal to draw
+            ax.plot(g.x_m, g.z_m, "s", color="#d62728", ms=4, mfc="none")
+            continue
         n = scene.gauge_normal(g.name)
         ax.plot(g.x_m, g.z_m, "o", color="#d62728", ms=7)
         ax.annotate("", xy=(g.x_m + 0.02 * n[0], g.z_m + 0.02 * n[1]), xytext=(g.x_m, g.z_m), arrowprops=dict(arrowstyle="->", color="#d62728"))

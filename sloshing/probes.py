@@ -27,6 +27,9 @@ full). What a solver computes as f:
 
 A calm tank reads 0 within the solver's resolution (a particle spacing, a cell height).
 
+Optional: coordinate ``gauge_kind(probe)``, ``wall`` or ``interior`` (``sloshing.scene.Gauge.interior``: a point
+in the water, which both solvers sample where it is), present only when the scene has interior gauges.
+
 Optional (contract version 4): free-surface snapshots at the scene's ``snapshots_s`` instants that
 the run reached (the paper's Figs. 8 and 11: the free surface coloured by phase). Dimensions
 ``snapshot`` and ``point``; coordinate ``snapshot_time(snapshot)`` (s, the time the solver recorded,
@@ -210,6 +213,10 @@ def make_dataset(
         },
         attrs=attrs,
     )
+    if any(g.interior for g in gauges):   # only then: files of wall gauges alone keep their layout
+        ds.coords["gauge_kind"] = ("probe", ["interior" if g.interior else "wall" for g in gauges],
+                                   {"long_name": "wall: a gauge on the wall (SPH samples it gauge_offset_h h in); "
+                                                 "interior: a point in the water, sampled where it is"})
     if elevation is not None:
         add_elevation(ds, elevation, scene, wave_probes)
     elif wave_probes is not None:

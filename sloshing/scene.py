@@ -43,6 +43,9 @@ __all__ = [
 DATA_DIR = Path(__file__).resolve().parent.parent / "data"
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "scene.schema.yaml"
 ON_WALL_TOLERANCE_M = 1e-6
+# An interior gauge this close to a wall is a wall gauge in all but name: 1 mm is a third of interFoam's finest
+# 3 mm cell and 1.25 dp at the paper's dp 0.8 mm
+INTERIOR_MIN_WALL_DISTANCE_M = 1e-3
 
 
 class SceneError(ValueError):
@@ -67,11 +70,17 @@ class Fluid:
 
 @dataclass(frozen=True)
 class Gauge:
+    """A pressure gauge (m, tank frame). A wall gauge (the paper's P1-P3) lies on the section's wall: SPH samples
+    it ``gauge_offset_h`` h in along the wall normal, interFoam on the wall face. An ``interior`` gauge is a
+    point inside the water region, away from every wall: both solvers sample the fluid at the point itself
+    (SPH: the gauge interpolation with no offset; interFoam: the value of the cell holding it)."""
+
     name: str
     x_m: float
     y_m: float
     z_m: float
     note: str = ""
+    interior: bool = False
 
 
 @dataclass(frozen=True)
@@ -206,8 +215,10 @@ class Scene:
         return hi - lo
 
     def gauge_normal(self, name: str) -> tuple[float, float]:
-        """Inward unit normal (nx, nz) of the wall edge that gauge ``name`` lies on."""
+        """Inward unit normal (nx, nz) of the wall edge that gauge ``name`` lies on (an interior gauge has none)."""
         g = self.gauge(name)
+        if g.interior:
+            raise SceneError(f"gauge {name} is an interior point: it lies on no wall and has no wall normal")
         edge, dist = _nearest_edge(self.section_polygon(), np.array([g.x_m, g.z_m]))
         if dist > ON_WALL_TOLERANCE_M:
             raise SceneError(f"gauge {name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m off the tank wall")
@@ -277,7 +288,8 @@ class Scene:
         d.pop("raw")
         d.pop("source")
         t = d["tank"]
-        t["gauges"] = [dict(g) for g in t["gauges"]]
+        # interior: written only where set, so that a scene without interior gauges keeps its dict (and fingerprints)
+        t["gauges"] = [{k: v for k, v in g.items() if k != "interior" or v} for g in t["gauges"]]
         t["wave_probes"] = [dict(w) for w in t["wave_probes"]]
         if not t["wave_probes"]:
             del t["wave_probes"]
@@ -523,7 +535,8 @@ def from_dict(doc: dict, where: str = "scene", base_dir: Path | None = None) -> 
     tank_doc = _load_tank(doc["tank"], where) if isinstance(doc["tank"], str) else dict(doc["tank"])
     gauges_doc = doc.get("gauges", tank_doc["gauges"])
     gauges = tuple(
-        Gauge(name=g["name"], x_m=float(g["x_m"]), y_m=float(g.get("y_m", 0.0)), z_m=float(g["z_m"]), note=g.get("note", ""))
+        Gauge(name=g["name"], x_m=float(g["x_m"]), y_m=float(g.get("y_m", 0.0)), z_m=float(g["z_m"]), note=g.get("note", ""),
+              interior=bool(g.get("interior", False)))
         for g in gauges_doc
     )
     waves_doc = doc.get("wave_probes", tank_doc.get("wave_probes", []))
@@ -597,8 +610,12 @@ def _check_physics(s: Scene, where: str | None = None) -> None:
         if abs(g.y_m) > 0.5 * t.length_m:
             raise SceneError(f"{where}: gauge {g.name} at y={g.y_m} m lies outside the {t.length_m} m long tank")
         _, dist = _nearest_edge(poly, pt)
-        if dist > ON_WALL_TOLERANCE_M:
-            raise SceneError(f"{where}: gauge {g.name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m inside the tank, not on a wall")
+        if g.interior and dist < INTERIOR_MIN_WALL_DISTANCE_M:
+            raise SceneError(f"{where}: interior gauge {g.name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m from the wall "
+                             f"(at least {INTERIOR_MIN_WALL_DISTANCE_M} m; a point on the wall is a wall gauge)")
+        if not g.interior and dist > ON_WALL_TOLERANCE_M:
+            raise SceneError(f"{where}: gauge {g.name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m inside the tank, not on a wall "
+                             "(a point inside the water is a gauge with interior: true)")
     wnames = [w.name for w in t.wave_probes]
     if len(set(wnames)) != len(wnames):
         raise SceneError(f"{where}: wave_probes: duplicate wave probe names {wnames}")

@@ -37,8 +37,8 @@ class InputError(ValueError):
 @dataclass
 class GaugeSpec:
     name: str
-    wall_xyz: tuple          # gauge point on the wall (tank frame) [m]
-    normal_xz: tuple         # inward unit normal of the wall edge
+    wall_xyz: tuple          # gauge point on the wall (tank frame; an interior gauge's own point) [m]
+    normal_xz: tuple         # inward unit normal of the wall edge ((0, 0) for an interior gauge)
 
 
 @dataclass
@@ -187,15 +187,17 @@ def case_from_scene(scene, dim: int, end_time=None, motion_dt=1e-3, motion=None)
     `motion` is the shared sloshing.motion.MotionSeries (the one interFoam also reads); None
     samples the scene's motion every `motion_dt` s. A non-uniform table is resampled onto a
     uniform grid of its smallest step (the device interpolates a uniform table).
-    Gauges are the wall points; the Solver offsets them by Gauges.gauge_offset_h * h along
-    scene.gauge_normal.
+    Wall gauges are the wall points; the Solver offsets them by Gauges.gauge_offset_h * h along
+    scene.gauge_normal. An interior gauge (sloshing.scene.Gauge.interior) gets the normal (0, 0): it is
+    sampled at its own point, with no offset.
     """
     import sloshing.motion
 
     poly = np.asarray(scene.section_polygon(), dtype=float)
     gauges = []
     for g in scene.gauges:
-        gauges.append(GaugeSpec(g.name, (g.x_m, g.y_m if dim == 3 else 0.0, g.z_m), tuple(scene.gauge_normal(g.name))))
+        normal = (0.0, 0.0) if getattr(g, "interior", False) else tuple(scene.gauge_normal(g.name))
+        gauges.append(GaugeSpec(g.name, (g.x_m, g.y_m if dim == 3 else 0.0, g.z_m), normal))
     end = float(scene.end_time_s if end_time is None else end_time)
     try:   # a prescribed motion extends to any end; a table must cover the run (sloshing.motion refuses)
         ms = sloshing.motion.series(scene, dt_s=motion_dt, end_time_s=end) if motion is None else _uniform(motion)

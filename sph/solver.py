@@ -208,7 +208,8 @@ def initial_particles(case: Case, cfg: RunConfig, mat: MaterialSpec) -> dict:
 
 
 def gauge_points(case: Case, cfg: RunConfig, h: float) -> np.ndarray:
-    """Tank-frame gauge points, gauge_offset_h h into the fluid along the wall normal (paper Sec. 4)."""
+    """Tank-frame gauge points, gauge_offset_h h into the fluid along the wall normal (paper Sec. 4); an interior
+    gauge's normal is (0, 0), so it is sampled at its own point."""
     off = cfg.gauges.gauge_offset_h * h
     pts = []
     for gs in case.gauges:

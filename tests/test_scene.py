@@ -17,6 +17,9 @@ def test_every_shipped_scene_loads_with_gauges_on_walls(name):
     poly = s.section_polygon()
     assert scene.polygon_area(poly) > 0, "section must be counter-clockwise"
     for g in s.gauges:
+        if g.interior:   # a point in the water, off every wall (test_interior_gauges)
+            assert scene.point_in_polygon(poly, np.array([g.x_m, g.z_m]), tol=0)
+            continue
         n = np.array(s.gauge_normal(g.name))
         assert abs(np.hypot(*n) - 1) < 1e-12
         # a point a little along the inward normal is inside the tank
@@ -182,3 +185,36 @@ def test_snapshot_instants_round_trip_and_bad_ones_are_refused():
     for bad in ([-1.0], [1.0, 1.0], ["x"]):
         with pytest.raises(SceneError, match="snapshots_s"):
             scene.from_dict({**doc, "snapshots_s": bad})
+
+
+def _with_gauges(gauges):
+    doc = yaml.safe_load((scene.DATA_DIR / "scenes" / "p25-sway-1.08hz-6.52mm.yaml").read_text())
+    doc["name"] = "t"
+    doc["gauges"] = gauges
+    return doc
+
+
+def test_interior_gauges():
+    """A gauge with interior: true is a point in the water: no wall normal, refused on (or within 1 mm of) a wall,
+    and a plain wall gauge inside the water is refused with a message that names the interior flag."""
+    s = scene.load("p25-sway-1.08hz-6.52mm-interior")
+    inner = [g.name for g in s.gauges if g.interior]
+    assert inner == ["P1_2mm", "P1_4mm", "P1_10mm"]
+    assert not s.gauge("P1").interior
+    with pytest.raises(SceneError, match="interior point"):
+        s.gauge_normal("P1_10mm")
+    # the calm state is the same function of z for both kinds
+    assert s.calm_pressure_pa(s.gauge("P1_10mm").z_m, 1) == s.calm_pressure_pa(s.gauge("P1").z_m, 1)
+    on_wall = _with_gauges([{"name": "Q", "x_m": 0.15, "z_m": 0.045, "interior": True}])
+    with pytest.raises(SceneError, match="from the wall"):
+        scene.from_dict(on_wall, where="t")
+    near = _with_gauges([{"name": "Q", "x_m": 0.1495, "z_m": 0.045, "interior": True}])
+    with pytest.raises(SceneError, match="0.0005 m from the wall"):
+        scene.from_dict(near, where="t")
+    plain = _with_gauges([{"name": "Q", "x_m": 0.14, "z_m": 0.045}])
+    with pytest.raises(SceneError, match="interior: true"):
+        scene.from_dict(plain, where="t")
+    # a scene without interior gauges keeps its dict (no interior key): fingerprints of old runs hold
+    assert all("interior" not in g for g in scene.load("p25-sway-1.08hz-6.52mm").to_dict()["tank"]["gauges"])
+    back = scene.from_dict(s.to_dict(), where="round trip")
+    assert [g.interior for g in back.gauges] == [g.interior for g in s.gauges]

@@ -33,6 +33,12 @@ definitions:
       y_m: {type: number, default: 0.0}
       z_m: {type: number}
       note: {type: string}
+      interior:
+        type: boolean
+        default: false
+        description: >-
+          true: a point inside the water region (at least 1 mm from every wall), sampled where it is by both
+          solvers (SPH: no wall offset; interFoam: the cell holding it); false: a wall gauge (on the section's wall)
   wave_probe:
     type: object
     additionalProperties: false

@@ -225,6 +225,27 @@ campaigns:
                      sph-offset2.0h, sph-air, sph-dp0.8mm]
       gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]
 
+  interior:
+    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 mm (the paper's settings, preset accurate, mDBC walls) and 0.8 mm (the paper's settings, preset accurate) as two GPU batches."
+    on_divergence: record
+    runs:
+      of-6mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
+      of-4mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
+      of-3mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
+      sph-base:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5}
+      sph-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      sph-mdbc:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, stray_max_fraction: 0.01}}
+      sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
+      sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+    comparisons:
+      - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
+         candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc, sph-dp0.8mm, sph-dp0.8mm-accurate]}
+    mesh_convergence:
+      p25-sway: [of-6mm, of-4mm, of-3mm]
+    sph_batches:
+      gpu-interior-1.6mm: [sph-base, sph-accurate, sph-mdbc]
+      gpu-interior-0.8mm: [sph-dp0.8mm, sph-dp0.8mm-accurate]
+
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
     # a two-phase roll blow-up is a result, recorded (status.json) rather than lost
