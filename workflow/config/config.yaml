@@ -238,8 +238,10 @@ campaigns:
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
+      # not sph-mdbc: on one H100 (2026-12-24, tree d46699a) it set aside more strays than its 1 % budget at 15.16 s
+      # (gap-fine's run of the same settings reached 18 s with 38), so its file does not cover the window
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
-         candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc, sph-dp0.8mm, sph-dp0.8mm-accurate]}
+         candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-dp0.8mm, sph-dp0.8mm-accurate]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
     sph_batches:
