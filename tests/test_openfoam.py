@@ -1412,3 +1412,42 @@ def test_snapshots_of_a_tank_at_rest_hold_the_calm_level(tmp_path, threads):
         assert abs(level - d) < cell, (s.time_s, level)
         # and alpha itself does not move at rest (measured: max change 0 over 0.1 s, serial and 2 ranks)
         assert np.abs(s.alpha - shots[0].alpha).max() < 1e-6
+
+
+def test_interior_gauges_are_cell_probes_read_back_in_scene_order(tmp_path):
+    """Interior gauges (points in the water) become a cell-probe function object beside the wall gauges'
+    patchProbes; read_case_probes puts both back into the scene's gauge order (probes module doc)."""
+    sc = _scene("p25-sway-1.08hz-6.52mm-interior")
+    c = tmp_path / "c"
+    meta = oc.write_case(sc, c, cell_m=0.008, end_time_s=0.1)
+    fos = FoamFile(c / "system/controlDict")["functions"]
+    wall = np.asarray(fos["gaugePressure"]["probeLocations"], float) / 1000.0
+    inner = np.asarray(fos["interiorPressure"]["probeLocations"], float) / 1000.0
+    assert fos["interiorPressure"]["type"] == "probes" and fos["gaugePressure"]["type"] == "patchProbes"
+    assert np.allclose(wall[:, [0, 2]], [[g.x_m, g.z_m] for g in sc.gauges if not g.interior])
+    assert np.allclose(inner[:, [0, 2]], [[g.x_m, g.z_m] for g in sc.gauges if g.interior])
+    assert meta["interior_gauges"] == ["P1_2mm", "P1_4mm", "P1_10mm"]
+    assert "interior_gauges" not in oc.write_case(_scene("p25-sway-1.08hz-6.52mm"), tmp_path / "w", cell_m=0.008,
+                                                  end_time_s=0.1)
+    meta["wave_lines"] = {}
+    for fo, rows in (("gaugePressure", "0.001 1e6 2e6\n0.002 1e6 2e6\n"),
+                     ("interiorPressure", "0.001 3e6 4e6 5e6\n0.002 3e6 4e6 5e6\n")):
+        (c / f"postProcessing/{fo}/0").mkdir(parents=True)
+        (c / f"postProcessing/{fo}/0/p").write_text("# Probe 0\n# Time\n" + rows)
+    calm = meta["p_ref_pa"] * 1e6
+    _level_files(c, [f"0.001 {calm} {calm} {calm} {calm} {calm}"] * 2, ["0.001 0 0 0 0 0"] * 2)
+    np.testing.assert_allclose(oprobes.read_case_probes(c, meta)["p_total_pa"], [[1, 2, 3, 4, 5]] * 2)
+
+
+@needs_of
+def test_interior_gauges_read_zero_at_rest(tmp_path):
+    """At rest the points in the water read the calm hydrostatic pressure: hydrodynamic 0 within 1 % of
+    rho g depth (issue #13 item 1's bound for the wall gauges); the points lie at P1's height, the centre of the
+    one-cell band that P1 puts into the mesh (probes module doc)."""
+    sc = _scene("p25-sway-1.08hz-6.52mm-interior")   # the motion starts after the 5 s settle: at rest to 0.2 s
+    ds = oc.run(sc, cell_m=0.004, end_time_s=0.2, case_dir=tmp_path / "c", progress=False)
+    assert ds["gauge_kind"].values.tolist() == ["wall", "wall", "interior", "interior", "interior"]
+    for g in sc.gauges:
+        if g.interior:
+            depth_pa = sc.water.density_kg_m3 * sc.gravity_m_s2 * (sc.fill_depth_m - g.z_m)
+            assert np.abs(ds.pressure.sel(probe=g.name).values).max() <= 0.01 * depth_pa, g.name
