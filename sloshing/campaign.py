@@ -45,6 +45,17 @@ def snapshot_instants(camp: dict, comparison: dict) -> tuple[float, ...]:
     return tuple(t for t in s.snapshots_s if t <= s.end_time_s)
 
 
+def has_interior_profile(camp: dict, comparison: dict, probe: str = "P1") -> bool:
+    """Whether the comparison's reference scene has interior gauges at gauge ``probe``'s height
+    (:func:`wall_profile_table` then has rows)."""
+    s = resolve_scene(camp["runs"][comparison["reference"]])
+    names = [g.name for g in s.gauges]
+    if probe not in names:
+        return False
+    z = s.gauge(probe).z_m
+    return any(g.interior and abs(g.z_m - z) < 1e-9 for g in s.gauges)
+
+
 def check_campaign(name: str, camp: dict) -> None:
     """What a campaign asks for that no run could deliver, refused before any run starts.
 
@@ -237,6 +248,43 @@ def column_table(comparison: dict, paths: list[str], probe: str = "P1") -> pd.Da
                          "t_start_s": float(t0), "t_end_s": float(t1)})
     return pd.DataFrame(rows, columns=["comparison", "run", "solver", "resolution_m", "probe", "wave_probe",
                                        "column_lo_m", "column_hi_m", "ratio", "share", "t_start_s", "t_end_s"])
+
+
+WALL_PROFILE_COLUMNS = ["comparison", "run", "solver", "resolution_m", "probe", "distance_m", "mean_pa", "mean_peak_pa",
+                        "lag_s", "column_pressure_vs_reference", "wet_fraction", "dry"]
+
+
+def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str], probe: str = "P1") -> pd.DataFrame:
+    """Gauge ``probe`` and the comparison scene's interior gauges at its height (``sloshing.scene.Gauge.interior``),
+    per run: the distance from ``probe``'s wall where each solver samples (``probes.sample_wall_distance_m``) beside the
+    comparison table's (``metrics``, :func:`compare`) mean, mean peak, lag and column reading at that probe.
+    ``dry``: the point never reads wet in the window (SPH: its kernel sum stays below gauge_min_kernel_sum, as
+    inside the gap that DBC walls keep between the wall and the first fluid particles). Empty when the scene has
+    no interior gauges at ``probe``'s height."""
+    names = [comparison["reference"], *comparison["candidates"]]
+    if len(names) != len(paths):
+        raise ValueError(f"comparison {comparison['name']!r}: {len(names)} runs but {len(paths)} probe files")
+    rows = []
+    for n, path in zip(names, paths):
+        ds = probes.open(path)
+        s = scene.load(ds.attrs["scene"])
+        if probe not in [g.name for g in s.gauges]:
+            continue
+        z = s.gauge(probe).z_m
+        same = [g.name for g in s.gauges if (g.name == probe or g.interior) and abs(g.z_m - z) < 1e-9]
+        if len(same) < 2:
+            continue
+        dist = probes.sample_wall_distance_m(ds, s, wall_of=probe)
+        m = metrics[metrics["run"] == n].set_index("probe")
+        for g in same:
+            r = m.loc[g]
+            rows.append({"comparison": comparison["name"], "run": n, "solver": ds.attrs["solver"],
+                         "resolution_m": float(ds.attrs["resolution_m"]), "probe": g,
+                         "distance_m": float(dist.sel(probe=g)), "mean_pa": float(r["mean_pa"]),
+                         "mean_peak_pa": float(r["mean_peak_pa"]), "lag_s": float(r.get("lag_s", np.nan)),
+                         "column_pressure_vs_reference": float(r.get("column_pressure_vs_reference", np.nan)),
+                         "wet_fraction": float(r["wet_fraction"]), "dry": bool(float(r["wet_fraction"]) == 0.0)})
+    return pd.DataFrame(rows, columns=WALL_PROFILE_COLUMNS)
 
 
 def compare_pair(candidate: xr.Dataset, reference: xr.Dataset, t_start: float, t_end: float, period: float | None,

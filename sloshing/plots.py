@@ -479,6 +479,43 @@ def column_pressure(table: pd.DataFrame, path: str | Path, reference: str | None
     return _save(fig, path)
 
 
+def wall_profile(table: pd.DataFrame, path: str | Path, reference: str | None = None) -> Path:
+    """A gauge and the interior points at its height against the distance from the wall where each solver samples
+    them (``sloshing.campaign.wall_profile_table``): mean peak (left) and the reading per water column relative to
+    the reference's at the same point (right), one line per run; points that never read wet are left out and
+    listed. ``reference``: the run drawn in black. An empty table gives a figure that says so."""
+    if table.empty:
+        return _note_figure(path, "the comparison's scene has no interior gauges at the gauge's height")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    cmap = plt.get_cmap("tab10")
+    dry = []
+    for k, run in enumerate(dict.fromkeys(table["run"])):
+        t = table[table["run"] == run].sort_values("distance_m")
+        dry += [f"{run} {p}" for p in t.loc[t["dry"], "probe"]]
+        t = t[~t["dry"]]
+        solver = str(t["solver"].iloc[0]) if len(t) else ""
+        style = (dict(color="k", lw=2.0, ls="-") if run == reference
+                 else dict(color=cmap(k % 10), lw=1.2, **_style(solver)))
+        label = f"{run} ({solver}, {1e3 * float(table.loc[table['run'] == run, 'resolution_m'].iloc[0]):.1f} mm)"
+        d_mm = 1e3 * t["distance_m"].to_numpy(float)
+        axes[0].plot(d_mm, t["mean_peak_pa"].to_numpy(float), marker="o", ms=4, label=label, **style)
+        ratio = np.ones(len(t)) if run == reference else t["column_pressure_vs_reference"].to_numpy(float)
+        axes[1].plot(d_mm, ratio, marker="o", ms=4, **style)
+    t0 = table.iloc[0]
+    axes[0].set_ylabel("mean peak (Pa)")
+    axes[1].set_ylabel("reading per water column / reference's at the point")
+    axes[1].axhline(1.0, color="0.5", lw=0.7)
+    for ax in axes:
+        ax.set_xlabel(f"distance from {table['probe'].iloc[0]}'s wall where the pressure is sampled (mm)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    note = f"; never wet: {', '.join(dry)}" if dry else ""
+    fig.suptitle(f"{t0['comparison']}: {table['probe'].iloc[0]} and the points in the water at its height{note}",
+                 fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
 
 

@@ -59,7 +59,8 @@ from sloshing import outputs
 from sloshing.scene import Scene
 
 __all__ = ["ProbeContractError", "REQUIRED_ATTRS", "make_dataset", "add_elevation", "has_elevation", "surface_z_m", "validate", "write", "open",
-           "is_complete", "git_commit", "Snapshot", "add_snapshots", "has_snapshots", "snapshots", "gauge_column_m"]
+           "is_complete", "git_commit", "Snapshot", "add_snapshots", "has_snapshots", "snapshots", "gauge_column_m",
+           "sample_wall_distance_m"]
 
 REQUIRED_ATTRS = (
     "solver",
@@ -223,6 +224,27 @@ def make_dataset(
         raise ProbeContractError("make_dataset: wave_probes= given without elevation=")
     validate(ds)
     return ds
+
+
+def sample_wall_distance_m(ds: xr.Dataset, scene: Scene, wall_of: str | None = None) -> xr.DataArray:
+    """Per probe, how far from the wall (m) the solver samples the pressure: a wall gauge's ``gauge_offset_h``
+    smoothing lengths where the file records them (SPH: attributes ``gauge_offset_h``, ``smoothing_length_m``), else
+    0 (a wall-face reading: interFoam); an interior gauge's distance to the nearest wall
+    (``Scene.wall_distance_m``), or with ``wall_of`` (a wall gauge's name) its distance from that gauge's wall line
+    along the wall's inward normal."""
+    off = float(ds.attrs.get("gauge_offset_h", 0.0)) * float(ds.attrs.get("smoothing_length_m", 0.0))
+    names = [str(n) for n in ds["probe"].values]
+    if wall_of is not None:
+        w, nrm = scene.gauge(wall_of), np.asarray(scene.gauge_normal(wall_of))
+
+        def inner(n):
+            g = scene.gauge(n)
+            return float(np.dot([g.x_m - w.x_m, g.z_m - w.z_m], nrm))
+    else:
+        inner = scene.wall_distance_m
+    d = [inner(n) if scene.gauge(n).interior else off for n in names]
+    return xr.DataArray(np.array(d, dtype=float), coords={"probe": names}, dims="probe",
+                        attrs={"units": "m", "long_name": "distance from the wall where the pressure is sampled"})
 
 
 def add_elevation(ds: xr.Dataset, elevation: np.ndarray, scene: Scene, wave_probes: list[str] | None = None) -> xr.Dataset:

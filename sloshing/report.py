@@ -304,7 +304,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
           speed_csv: str | None, speed_png: str | None, convergence: list[dict], probe_paths: list[str], out: str | Path,
           throughput_csv: str | None = None, throughput_png: str | None = None, openfoam_cost_csv: str | None = None,
           stability_csv: str | None = None, factors: list[dict] | None = None,
-          surfaces: dict[str, str] | None = None, ensembles: dict[str, str] | None = None) -> Path:
+          surfaces: dict[str, str] | None = None, ensembles: dict[str, str] | None = None,
+          walls: dict[str, str] | None = None) -> Path:
     """The campaign's page. ``convergence``: one dict per mesh series, ``name``, ``table`` (per-mesh
     CSV), ``gci`` (GCI CSV), ``figure`` (PNG); each comparison whose reference a series serves
     (:func:`sloshing.campaign.band_series`) shows that series' figure: the reference ± GCI_fine with
@@ -314,7 +315,8 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
     ``factors``: per comparison with a base run, ``comparison``, ``table`` (CSV of
     :func:`sloshing.factors.table`) and ``figure``, shown in that comparison's section.
     ``surfaces``: comparison name -> free-surface figure (:func:`sloshing.plots.free_surface_snapshots`).
-    ``ensembles``: ensemble name -> its table (CSV of :func:`sloshing.campaign.ensemble_table`)."""
+    ``ensembles``: ensemble name -> its table (CSV of :func:`sloshing.campaign.ensemble_table`).
+    ``walls``: comparison name -> wall-profile figure (:func:`sloshing.plots.wall_profile`)."""
     from sloshing.campaign import band_series
 
     outputs.check_target(out)  # before reading anything
@@ -360,6 +362,14 @@ def build(campaign_name: str, campaign: dict, metrics_paths: list[str], figures:
                       '<p class="note">Tank frame; SPH particles blue (water) and red (air), interFoam cells by '
                       "alpha.water with its 0.5 contour; the paper's Fig. 11 shows the same instants of the 25 % "
                       "roll (experiment, two- and single-phase SPH).</p>", _img(surfaces[comp["name"]])]
+        if comp["name"] in (walls or {}):
+            parts += ["<h3>P1 and the points in the water at its height</h3>",
+                      '<p class="note">Each solver\'s reading against the distance from P1\'s wall where it samples '
+                      "(interFoam: P1 on the wall face, the points in the cells holding them; SPH: P1 gauge_offset_h h "
+                      "in, the points where they are). Right: the reading per water column at W2 relative to the "
+                      "reference's at the same gauge (sloshing.campaign.wall_profile_table). A deficit that shrinks "
+                      "away from the wall is the wall treatment's; one that stays is the flow's.</p>",
+                      _img(walls[comp["name"]])]
         if comp["name"] in by_factors:
             f = by_factors[comp["name"]]
             parts += [factors_section(pd.read_csv(f["table"]), f["figure"], f.get("viscosity"), f.get("column"))]

@@ -224,6 +224,11 @@ class Scene:
             raise SceneError(f"gauge {name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m off the tank wall")
         return _inward_normal(self.section_polygon(), edge)
 
+    def wall_distance_m(self, name: str) -> float:
+        """Distance (m) from gauge ``name`` to the nearest wall of the section: 0 for a wall gauge."""
+        g = self.gauge(name)
+        return float(_nearest_edge(self.section_polygon(), np.array([g.x_m, g.z_m]))[1]) if g.interior else 0.0
+
     def hydrostatic_pressure_pa(self, name: str) -> float:
         """Calm-water hydrostatic pressure at a gauge: rho g max(d - z, 0) (Pa).
 

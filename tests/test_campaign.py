@@ -202,3 +202,49 @@ def test_column_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, caps
             cli.main(["column", *argv, "--window", "1", "3"])
         assert e.value.code == 2 and msg in capsys.readouterr().err
     assert not (tmp_path / "bad.png").exists() and not (tmp_path / "bad.csv").exists()
+
+
+def _write_interior(path, amps, solver="openfoam", res=0.003, dry=(), **attrs):
+    """A run of the interior scene whose gauges P1, P2, P1_2mm, P1_4mm, P1_10mm read sines of amplitudes ``amps``;
+    the gauges in ``dry`` read no pressure at all (total 0: minus their calm pressure)."""
+    s = scene.load("p25-sway-1.08hz-6.52mm-interior")
+    t = np.arange(0.0, 12.0 + 5e-4, 1e-3)
+    p = np.stack([a * np.sin(2 * np.pi * F * t) for a in amps], axis=1)
+    for k, g in enumerate(s.gauges):
+        if g.name in dry:
+            p[:, k] = -s.calm_pressure_pa(g.z_m, 1)
+    ds = probes.make_dataset(t, p, s, solver=solver, solver_version="0", dim=2, phases=1, resolution_m=res,
+                             n_elements=1, n_steps=1, wall_time_s=1.0, device="cpu", **attrs)
+    probes.write(ds, path)
+    return str(path)
+
+
+def test_wall_profile_places_each_reading_where_its_solver_samples(tmp_path):
+    """The wall profile (P1 and the interior points at its height): interFoam's P1 at the wall (0 mm), SPH's
+    gauge_offset_h h in (1.5 x 2 mm = 3 mm), the points at 2, 4 and 10 mm from P1's wall (the 10 mm point is 8.9 mm
+    from the nearer chamfer, which is not the distance drawn); each row carries the comparison table's numbers, a
+    point that never reads wet is marked dry; a scene without interior points gives no rows, and both figures
+    are written."""
+    comp = {"name": "c", "reference": "ref", "candidates": ["sph", "plain"], "window_s": [2.0, 11.0]}
+    runs = {"ref": {"scene": "p25-sway-1.08hz-6.52mm-interior"}, "sph": {"scene": "p25-sway-1.08hz-6.52mm-interior"},
+            "plain": {"scene": SCENE}}
+    paths = [_write_interior(tmp_path / "ref.nc", [300, 0, 290, 280, 250]),
+             _write_interior(tmp_path / "sph.nc", [200, 0, 0, 210, 240], solver="sph", res=0.0016, dry=("P1_2mm",),
+                             gauge_offset_h=1.5, smoothing_length_m=0.002),
+             _write(tmp_path / "plain.nc", 100.0)]
+    m = pd.concat([campaign.compare_pair(probes.open(p), probes.open(paths[0]), 2.0, 11.0, 1 / F).assign(run=n)
+                   for n, p in zip(["ref", "sph"], paths[:2])])
+    t = campaign.wall_profile_table(comp, m, paths)
+    assert set(t["run"]) == {"ref", "sph"} and set(t["probe"]) == {"P1", "P1_2mm", "P1_4mm", "P1_10mm"}
+    d = t.set_index(["run", "probe"])["distance_m"]
+    assert d["ref", "P1"] == 0.0 and d["sph", "P1"] == pytest.approx(0.003)
+    assert [d["ref", p] for p in ("P1_2mm", "P1_4mm", "P1_10mm")] == pytest.approx([0.002, 0.004, 0.010])
+    assert scene.load("p25-sway-1.08hz-6.52mm-interior").wall_distance_m("P1_10mm") == pytest.approx(0.01 / 5 ** 0.5 * 2)
+    row = t.set_index(["run", "probe"]).loc[("sph", "P1_4mm")]
+    assert row["mean_peak_pa"] == pytest.approx(float(m[(m.run == "sph") & (m.probe == "P1_4mm")]["mean_peak_pa"].iloc[0]))
+    assert bool(t.set_index(["run", "probe"]).loc[("sph", "P1_2mm"), "dry"])
+    assert not t.set_index(["run", "probe"]).loc[("sph", "P1_4mm"), "dry"]
+    assert campaign.has_interior_profile({"runs": runs}, comp)
+    assert not campaign.has_interior_profile({"runs": runs}, {**comp, "reference": "plain"})
+    assert plots.wall_profile(t, tmp_path / "w.png", reference="ref").stat().st_size > 0
+    assert plots.wall_profile(t.iloc[0:0], tmp_path / "e.png").stat().st_size > 0

@@ -77,6 +77,27 @@ rule column:
     script:
         "../scripts/column.py"
 
+# P1 beside the points in the water at its height (issue #14 item 3: is the SPH deficit at the wall or in the
+# flow?), for the comparisons whose scene has such points (common.smk wall_comparisons;
+# sloshing.campaign.wall_profile_table, sloshing.plots.wall_profile).
+rule wall_profile:
+    input:
+        metrics="results/{campaign}/metrics/{comparison}.csv",
+        probes=probes_of,
+    output:
+        table="results/{campaign}/factors/{comparison}-wall.csv",
+        figure="results/{campaign}/figures/{comparison}-wall.png",
+    params:
+        comparison=comparison_spec,
+    log:
+        "results/{campaign}/logs/wall/{comparison}.log",
+    localrule: True
+    conda:
+        "../envs/sloshing.yaml"
+    script:
+        "../scripts/wall_profile.py"
+
+
 # One factor at a time (issue #14 item 3): a comparison with `base: <run>` gets a table of what each of
 # its other candidates' one change does to the error at P1 (sloshing.factors) and its figure.
 rule factors:

@@ -119,6 +119,14 @@ def surface_comparisons(campaign):
     return [c["name"] for c in camp["comparisons"] if snapshot_instants(camp, c)]
 
 
+def wall_comparisons(campaign):
+    """The comparisons whose reference scene has points in the water at P1's height (the wall-profile figure)."""
+    from sloshing.campaign import has_interior_profile
+
+    camp = CAMPAIGNS[campaign]
+    return [c["name"] for c in camp["comparisons"] if has_interior_profile(camp, c)]
+
+
 def mesh_convergence_targets(campaign):
     """Every mesh series' per-mesh table and figure (the GCI tables come with the tables)."""
     files = [mesh_series_files(campaign, s) for s in mesh_series(CAMPAIGNS[campaign])]
@@ -157,6 +165,7 @@ def report_inputs(wildcards):
         "viscosity_png": [f"results/{c}/figures/{n}-viscosity.png" for n in factor_comparisons(c)],
         "column_png": [f"results/{c}/figures/{n}-column.png" for n in factor_comparisons(c)],
         "surface_png": [f"results/{c}/figures/{n}-surface.png" for n in surface_comparisons(c)],
+        "wall_png": [f"results/{c}/figures/{n}-wall.png" for n in wall_comparisons(c)],
         "ensembles": [f"results/{c}/ensemble/{n}.csv" for n in ensemble_names(c)],
     }
     if not names:  # no comparison: no speed-vs-error table (e.g. the hard campaign: a stability table)

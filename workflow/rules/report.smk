@@ -13,6 +13,7 @@ rule report:
         series=lambda wc: list(mesh_series(CAMPAIGNS[wc.campaign])),
         factors=lambda wc: factor_comparisons(wc.campaign),
         surfaces=lambda wc: surface_comparisons(wc.campaign),
+        walls=lambda wc: wall_comparisons(wc.campaign),
         ensembles=lambda wc: ensemble_names(wc.campaign),
     log:
         "results/{campaign}/logs/report.log",

@@ -17,6 +17,8 @@ def main():
                for n, t, f, v, c in zip(p.factors, i.factors, i.factors_png, i.viscosity_png, i.column_png, strict=True)]
     # and the free-surface figures in the order of params.surfaces (common.smk surface_comparisons)
     surfaces = dict(zip(p.surfaces, i.surface_png, strict=True))
+    # and the wall-profile figures in the order of params.walls (common.smk wall_comparisons)
+    walls = dict(zip(p.walls, i.wall_png, strict=True))
     # and the ensemble tables in the order of params.ensembles (common.smk ensemble_names)
     ensembles = dict(zip(p.ensembles, i.ensembles, strict=True))
     report.build(p.name, p.campaign, list(i.metrics), list(i.figures), list(i.sections),
@@ -24,7 +26,7 @@ def main():
                  series, list(i.probes), snakemake.output.html,  # noqa: F821
                  throughput_csv=i.throughput, throughput_png=i.throughput_png, openfoam_cost_csv=i.openfoam_cost,
                  stability_csv=stability[0] if stability else None, factors=factors,
-                 surfaces=surfaces, ensembles=ensembles)
+                 surfaces=surfaces, ensembles=ensembles, walls=walls)
 
 
 run_adapter(snakemake, main)  # noqa: F821
