@@ -232,6 +232,11 @@ campaigns:
       of-6mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
       of-4mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.004, end_time_s: 18.0, settle_s: 0.5}
       of-3mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5}
+      # the reference again with the motion table sampled at 0.5, 2 and 4 ms (of-3mm: 1 ms): ensemble p25-sway-3mm,
+      # its run-to-run scatter at every gauge (issue #13 item 3; as the rolls' in the reference campaign)
+      of-3mm-m0.5:  {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5, options: {motion_dt_s: 0.0005}}
+      of-3mm-m2:    {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5, options: {motion_dt_s: 0.002}}
+      of-3mm-m4:    {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.003, end_time_s: 18.0, settle_s: 0.5, options: {motion_dt_s: 0.004}}
       sph-base:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5}
       sph-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       sph-mdbc:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, stray_max_fraction: 0.01}}
@@ -244,6 +249,8 @@ campaigns:
          candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-dp0.8mm, sph-dp0.8mm-accurate]}
     mesh_convergence:
       p25-sway: [of-6mm, of-4mm, of-3mm]
+    ensembles:
+      p25-sway-3mm: {runs: [of-3mm, of-3mm-m0.5, of-3mm-m2, of-3mm-m4], window_s: [10.5, 18.0]}
     sph_batches:
       gpu-interior-1.6mm: [sph-base, sph-accurate, sph-mdbc]
       gpu-interior-0.8mm: [sph-dp0.8mm, sph-dp0.8mm-accurate]
