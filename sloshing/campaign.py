@@ -223,18 +223,19 @@ def _describe(ds: xr.Dataset, t_start: float, t_end: float, period: float | None
     return out
 
 
-def column_table(comparison: dict, paths: list[str], probe: str = "P1") -> pd.DataFrame:
+def column_table(comparison: dict, paths: list[str], probe: str = "P1", allow_partial: bool = False) -> pd.DataFrame:
     """Per run of a comparison (the reference first, then its candidates, in the order of ``paths``) and column bin:
     the gauge ``probe``'s total pressure over the hydrostatic pressure of the water column above it at the nearest
     wave probe, and the share of the window the column spends in the bin (``sloshing.metrics
-    .column_pressure_profile``, over the comparison's window). A run without wave probes has no rows."""
+    .column_pressure_profile``, over the comparison's window). A run without wave probes has no rows.
+    ``allow_partial``: as in :func:`compare`."""
     names = [comparison["reference"], *comparison["candidates"]]
     if len(names) != len(paths):
         raise ValueError(f"comparison {comparison['name']!r}: {len(names)} runs but {len(paths)} probe files")
     t0, t1 = comparison["window_s"]
     rows = []
     for n, path in zip(names, paths):
-        ds = probes.open(path)
+        ds = probes.open(path, allow_partial=allow_partial)
         if not probes.has_elevation(ds) or probe not in ds["probe"].values:
             continue
         col = probes.gauge_column_m(ds).sel(probe=probe)
@@ -254,19 +255,20 @@ WALL_PROFILE_COLUMNS = ["comparison", "run", "solver", "resolution_m", "probe", 
                         "lag_s", "column_pressure_vs_reference", "wet_fraction", "dry"]
 
 
-def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str], probe: str = "P1") -> pd.DataFrame:
+def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str], probe: str = "P1",
+                       allow_partial: bool = False) -> pd.DataFrame:
     """Gauge ``probe`` and the comparison scene's interior gauges at its height (``sloshing.scene.Gauge.interior``),
     per run: the distance from ``probe``'s wall where each solver samples (``probes.sample_wall_distance_m``) beside the
     comparison table's (``metrics``, :func:`compare`) mean, mean peak, lag and column reading at that probe.
     ``dry``: the point never reads wet in the window (SPH: its kernel sum stays below gauge_min_kernel_sum, as
     inside the gap that DBC walls keep between the wall and the first fluid particles). Empty when the scene has
-    no interior gauges at ``probe``'s height."""
+    no interior gauges at ``probe``'s height. ``allow_partial``: as in :func:`compare`."""
     names = [comparison["reference"], *comparison["candidates"]]
     if len(names) != len(paths):
         raise ValueError(f"comparison {comparison['name']!r}: {len(names)} runs but {len(paths)} probe files")
     rows = []
     for n, path in zip(names, paths):
-        ds = probes.open(path)
+        ds = probes.open(path, allow_partial=allow_partial)
         s = scene.load(ds.attrs["scene"])
         if probe not in [g.name for g in s.gauges]:
             continue
@@ -320,7 +322,7 @@ def compare_pair(candidate: xr.Dataset, reference: xr.Dataset, t_start: float, t
 
 
 def compare(comparison: dict, runs: dict, paths: list[str], gci_table: pd.DataFrame | str | Path | None = None,
-            no_band: str | None = None) -> pd.DataFrame:
+            no_band: str | None = None, allow_partial: bool = False) -> pd.DataFrame:
     """The comparison table: one row per (run, probe), the reference first.
 
     ``gci_table``: the reference's mesh-series GCI (:func:`mesh_convergence_gci`, a table or
@@ -332,9 +334,12 @@ def compare(comparison: dict, runs: dict, paths: list[str], gci_table: pd.DataFr
     line naming the run, its file, the window and the run's span (no silent clipping).
     Columns ``window_start_s``, ``window_end_s``: the window asked for; ``t_start_s``,
     ``t_end_s``: the window used (the same, since nothing is clipped).
+
+    ``allow_partial``: a run that stopped early (probe file ``complete`` = 0, a recorded divergence) is compared
+    too, over the same window, which it must still cover; column ``complete`` says which rows are such runs.
     """
     names = [comparison["reference"], *comparison["candidates"]]
-    datasets = {n: probes.open(p) for n, p in zip(names, paths)}
+    datasets = {n: probes.open(p, allow_partial=allow_partial) for n, p in zip(names, paths)}
     labels = {n: f"run {n!r} ({p})" for n, p in zip(names, paths)}
     ref_name = comparison["reference"]
     ref = datasets[ref_name]
@@ -362,6 +367,7 @@ def compare(comparison: dict, runs: dict, paths: list[str], gci_table: pd.DataFr
         rows.append(tab)
     out = pd.concat(rows, ignore_index=True)
     out.insert(0, "comparison", comparison["name"])
+    out["complete"] = out["run"].map({n: int(probes.is_complete(ds)) for n, ds in datasets.items()})
     out["window_start_s"], out["window_end_s"] = t0, t1
     if isinstance(gci_table, (str, Path)):
         gci_table = pd.read_csv(gci_table)

@@ -248,3 +248,27 @@ def test_wall_profile_places_each_reading_where_its_solver_samples(tmp_path):
     assert not campaign.has_interior_profile({"runs": runs}, {**comp, "reference": "plain"})
     assert plots.wall_profile(t, tmp_path / "w.png", reference="ref").stat().st_size > 0
     assert plots.wall_profile(t.iloc[0:0], tmp_path / "e.png").stat().st_size > 0
+
+
+def test_compare_takes_a_stopped_run_only_when_asked_and_only_over_a_window_it_covers(tmp_path):
+    """A run that stopped early (complete = 0, a recorded divergence) is refused by default; with allow_partial
+    it is compared over a window it still covers (column complete = 0), and a window past its end is still
+    refused in one line."""
+    ref = _write(tmp_path / "ref.nc", 100.0)
+    s = scene.load(SCENE)
+    t = np.arange(0, 8.0 + 5e-4, 1e-3)
+    p = np.stack([80 * np.sin(2 * np.pi * F * t)] * 3, axis=1)
+    ds = probes.make_dataset(t, p, s, solver="sph", solver_version="0", dim=2, phases=1, resolution_m=0.004,
+                             n_elements=1, n_steps=1, wall_time_s=1.0, device="cpu", complete=False)
+    stopped = str(tmp_path / "stopped.nc")
+    probes.write(ds, stopped)
+    runs = {"ref": {"scene": SCENE, "solver": "openfoam"}, "stopped": {"scene": SCENE, "solver": "sph"}}
+    comp = {"name": "c", "reference": "ref", "candidates": ["stopped"], "window_s": [2.0, 7.5]}
+    with pytest.raises(probes.ProbeContractError, match="partial"):
+        campaign.compare(comp, runs, [ref, stopped])
+    df = campaign.compare(comp, runs, [ref, stopped], allow_partial=True).set_index(["run", "probe"])
+    assert df.loc[("stopped", "P1"), "complete"] == 0 and df.loc[("ref", "P1"), "complete"] == 1
+    assert df.loc[("stopped", "P1"), "mean_peak_pa"] == pytest.approx(80.0, rel=0.01)
+    from sloshing.metrics import WindowError
+    with pytest.raises(WindowError, match="stopped"):
+        campaign.compare({**comp, "window_s": [2.0, 11.0]}, runs, [ref, stopped], allow_partial=True)

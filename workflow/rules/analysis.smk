@@ -13,6 +13,8 @@ rule compare:
         comparison=comparison_spec,
         runs=lambda wc: CAMPAIGNS[wc.campaign]["runs"],
         no_band=lambda wc: no_band_reason(CAMPAIGNS[wc.campaign], comparison_spec(wc)) or "",
+        # a campaign that records divergences compares a stopped run over a window it still covers
+        allow_partial=lambda wc: records_divergence(wc.campaign),
     log:
         "results/{campaign}/logs/compare/{comparison}.log",
     localrule: True
@@ -31,6 +33,7 @@ rule plot_comparison:
         section="results/{campaign}/figures/{comparison}-section.png",
     params:
         comparison=comparison_spec,
+        allow_partial=lambda wc: records_divergence(wc.campaign),
     log:
         "results/{campaign}/logs/plot/{comparison}.log",
     localrule: True
@@ -69,6 +72,7 @@ rule column:
         figure="results/{campaign}/figures/{comparison}-column.png",
     params:
         comparison=comparison_spec,
+        allow_partial=lambda wc: records_divergence(wc.campaign),
     log:
         "results/{campaign}/logs/column/{comparison}.log",
     localrule: True
@@ -89,6 +93,7 @@ rule wall_profile:
         figure="results/{campaign}/figures/{comparison}-wall.png",
     params:
         comparison=comparison_spec,
+        allow_partial=lambda wc: records_divergence(wc.campaign),
     log:
         "results/{campaign}/logs/wall/{comparison}.log",
     localrule: True

@@ -10,7 +10,8 @@ def main():
 
     comp = snakemake.params.comparison  # noqa: F821
     names = [comp["reference"], *comp["candidates"]]
-    dss = {n: probes.open(p) for n, p in zip(names, snakemake.input.probes)}  # noqa: F821
+    partial = bool(snakemake.params.allow_partial)  # noqa: F821
+    dss = {n: probes.open(p, allow_partial=partial) for n, p in zip(names, snakemake.input.probes)}  # noqa: F821
     plots.pressure_overlay(dss, snakemake.output.pressure, tuple(comp["window_s"]), reference=comp["reference"])  # noqa: F821
     plots.section(scene.load(Path(snakemake.input.scene)), snakemake.output.section)  # noqa: F821
 
