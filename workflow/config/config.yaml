@@ -240,6 +240,9 @@ campaigns:
       sph-base:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5}
       sph-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       sph-mdbc:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, stray_max_fraction: 0.01}}
+      # mDBC with DualSPHysics' wall-density floor (max(rho, rho0), the hard campaign's steadier variant), at both dp
+      sph-mdbc-floor: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01}}
+      sph-dp0.8mm-mdbc-floor: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -258,6 +261,7 @@ campaigns:
     sph_batches:
       gpu-interior-1.6mm: [sph-base, sph-accurate, sph-mdbc]
       gpu-interior-0.8mm: [sph-dp0.8mm, sph-dp0.8mm-accurate]
+      gpu-interior-mdbc: [sph-mdbc-floor, sph-dp0.8mm-mdbc-floor]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
