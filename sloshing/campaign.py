@@ -260,8 +260,8 @@ def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str]
     """Gauge ``probe`` and the comparison scene's interior gauges at its height (``sloshing.scene.Gauge.interior``),
     per run: the distance from ``probe``'s wall where each solver samples (``probes.sample_wall_distance_m``) beside the
     comparison table's (``metrics``, :func:`compare`) mean, mean peak, lag and column reading at that probe.
-    ``dry``: the point never reads wet in the window (SPH: its kernel sum stays below gauge_min_kernel_sum, as
-    inside the gap that DBC walls keep between the wall and the first fluid particles). Empty when the scene has
+    ``dry``: the point never reads wet in the window (SPH: its kernel sum stays below gauge_min_kernel_sum, as in
+    the layer next to DBC wall particles that the fluid does not fill: docs/results/interior). Empty when the scene has
     no interior gauges at ``probe``'s height. ``allow_partial``: as in :func:`compare`."""
     names = [comparison["reference"], *comparison["candidates"]]
     if len(names) != len(paths):
