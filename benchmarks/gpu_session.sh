@@ -7,7 +7,7 @@
 # call 1 carries .gpu/site.part-00 and .gpu/kcache (or .gpu/kcache.tar.xz: tar -cJf .gpu/kcache.tar.xz -C .gpu/kcache .)
 # (and .whl, if any) and runs phase "stage"; call 2, right after
 # (an idle machine goes back after ~30 s), carries the last part and runs any phase (it unpacks Warp first).
-# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 36.5 MiB at e921cb6), so the pack may need more
+# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 34.8 MiB at e921cb6), so the pack may need more
 # parts (cat .gpu/site.part-0? > s; rm .gpu/site.part-0?; split -b 23000000 -d -a 2 s .gpu/site.part-: four at
 # e921cb6, where thirds of 30.6 MB plus the tree and kcache.tar.xz passed the limit): "stage" then runs once per
 # part but the last, each call carrying its part (stage keeps every part it is given).
