@@ -10,6 +10,9 @@
 ``python -m sloshing viscosity <factors.csv> --out fig.png``  a factor table's errors against each SPH run's artificial viscosity
 ``python -m sloshing column <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
 [--probe P1]``  what a gauge reads per water column above it at the nearest wave probe, run by run
+``python -m sloshing wall <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
+[--probe P1] [--allow-partial]``  a wall gauge beside the interior gauges at its height, against the distance from
+its wall where each solver samples
 """
 
 from __future__ import annotations
@@ -178,14 +181,12 @@ def viscosity_figure(table_csv: str, out: str) -> None:
     print(f"wrote {out}")
 
 
-def column_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
-                  table_out: str | None) -> None:
-    """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
-    ``window`` (s) at ``probe``, as a table (CSV, default <out> with .csv) and sloshing.plots.column_pressure's
-    figure, each written whole or not at all; files without wave probes (or the gauge) are named and left out."""
+def _figure_inputs(files: list[str], names: list[str] | None, out: str, table_out: str | None) -> tuple[list[str], str]:
+    """The run names (default: the file names) and the table's path (default: <out> with .csv) of a figure command,
+    checked before anything is read: a PNG figure, one unique name per file, both targets writable."""
     from pathlib import Path
 
-    from sloshing import campaign, outputs, plots
+    from sloshing import outputs
 
     if Path(out).suffix.lower() != ".png":
         raise ValueError(f"--out {out!r}: the figure is a PNG, its name must end in .png")
@@ -197,6 +198,43 @@ def column_figure(files: list[str], names: list[str] | None, window: tuple[float
     table_out = table_out or str(Path(out).with_suffix(".csv"))
     for t in (out, table_out):
         outputs.check_target(t)
+    return names, table_out
+
+
+def wall_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
+                table_out: str | None, allow_partial: bool = False) -> None:
+    """``python -m sloshing wall``: a wall gauge and the interior gauges at its height (sloshing.campaign
+    .wall_profile_table) of probe files (the first is the reference) over ``window`` (s), as a table (CSV, default
+    <out> with .csv) and sloshing.plots.wall_profile's figure, each written whole or not at all. The files must be
+    of one scene with interior gauges at ``probe``'s height; ``allow_partial`` takes runs that stopped early over a
+    window they cover."""
+    from sloshing import campaign, outputs, plots, probes
+
+    names, table_out = _figure_inputs(files, names, out, table_out)
+    heads = [probes.open(f, allow_partial=allow_partial) for f in files]
+    scenes = {ds.attrs["scene"] for ds in heads}
+    if len(scenes) != 1:
+        raise ValueError(f"the files are of {len(scenes)} scenes ({', '.join(sorted(scenes))}): a wall profile compares runs of one")
+    comp = {"name": "wall", "reference": names[0], "candidates": names[1:], "window_s": [float(v) for v in window]}
+    runs = {n: {"scene": ds.attrs["scene"], "solver": ds.attrs["solver"]} for n, ds in zip(names, heads)}
+    if not campaign.has_interior_profile({"runs": runs}, comp, probe):
+        raise ValueError(f"scene {scenes.pop()} has no interior gauges at gauge {probe}'s height (or no gauge {probe})")
+    m = campaign.compare(comp, runs, list(files), no_band="not computed by this command", allow_partial=allow_partial)
+    t = campaign.wall_profile_table(comp, m, list(files), probe=probe, allow_partial=allow_partial)
+    with outputs.replacing(table_out) as tmp:
+        t.to_csv(tmp, index=False)
+    plots.wall_profile(t, out, reference=names[0])
+    print(f"wrote {out} and {table_out}")
+
+
+def column_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
+                  table_out: str | None) -> None:
+    """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
+    ``window`` (s) at ``probe``, as a table (CSV, default <out> with .csv) and sloshing.plots.column_pressure's
+    figure, each written whole or not at all; files without wave probes (or the gauge) are named and left out."""
+    from sloshing import campaign, outputs, plots
+
+    names, table_out = _figure_inputs(files, names, out, table_out)
     comp = {"name": "column", "reference": names[0], "candidates": names[1:], "window_s": [float(v) for v in window]}
     t = campaign.column_table(comp, list(files), probe=probe)   # a run without wave probes or the gauge: no rows
     bare = [n for n in names if n not in set(t["run"])]
@@ -319,6 +357,16 @@ def main(argv: list[str] | None = None) -> int:
     q.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
     q.add_argument("--out", required=True, help="figure (PNG)")
     q.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+    w = sub.add_parser("wall", help="a wall gauge beside the interior gauges at its height, against the distance from "
+                                    "its wall where each solver samples (the first file is the reference)")
+    w.add_argument("files", nargs="+", help="probe files of one scene with interior gauges: the reference first")
+    w.add_argument("--window", type=float, nargs=2, required=True, metavar=("S", "E"), help="window (s)")
+    w.add_argument("--probe", default="P1", help="the wall gauge (default P1)")
+    w.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
+    w.add_argument("--out", required=True, help="figure (PNG)")
+    w.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+    w.add_argument("--allow-partial", action="store_true", help="take runs that stopped early (complete = 0) over a "
+                                                                "window they still cover")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
                                          "probe files (rule stability's, for a subset of a campaign)")
     b.add_argument("probes", nargs="+", help="probe files (results/<campaign>/<solver>/<run>/probes.nc)")
@@ -365,6 +413,8 @@ def main(argv: list[str] | None = None) -> int:
             viscosity_figure(args.table, args.out)
         elif args.cmd == "column":
             column_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
+        elif args.cmd == "wall":
+            wall_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table, args.allow_partial)
         elif args.cmd == "metrics":
             from sloshing import campaign, probes
 

@@ -272,3 +272,26 @@ def test_compare_takes_a_stopped_run_only_when_asked_and_only_over_a_window_it_c
     from sloshing.metrics import WindowError
     with pytest.raises(WindowError, match="stopped"):
         campaign.compare({**comp, "window_s": [2.0, 11.0]}, runs, [ref, stopped], allow_partial=True)
+
+
+def test_wall_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, capsys):
+    """``python -m sloshing wall``: the wall profile of any probe files of one scene with interior gauges; files of
+    a scene without them, or of two scenes, are a one-line error (exit 2) that writes nothing."""
+    from sloshing import cli
+
+    ref = _write_interior(tmp_path / "ref.nc", [300, 0, 290, 280, 250])
+    sph = _write_interior(tmp_path / "sph.nc", [200, 0, 0, 210, 240], solver="sph", res=0.0016, dry=("P1_2mm",),
+                          gauge_offset_h=1.5, smoothing_length_m=0.002)
+    plain = _write(tmp_path / "plain.nc", 100.0)
+    out = tmp_path / "w.png"
+    assert cli.main(["wall", ref, sph, "--window", "2", "11", "--out", str(out)]) == 0
+    t = pd.read_csv(tmp_path / "w.csv").set_index(["run", "probe"])
+    assert t.loc[("sph", "P1"), "distance_m"] == pytest.approx(0.003) and bool(t.loc[("sph", "P1_2mm"), "dry"])
+    assert out.stat().st_size > 0
+    for files, msg in (([plain, _write(tmp_path / "plain2.nc", 90.0)], "no interior gauges"),
+                       ([ref, plain], "2 scenes")):
+        bad = tmp_path / "bad.png"
+        with pytest.raises(SystemExit) as e:
+            cli.main(["wall", *files, "--window", "2", "11", "--out", str(bad)])
+        assert e.value.code == 2 and msg in capsys.readouterr().err
+        assert not bad.exists() and not bad.with_suffix(".csv").exists()
