@@ -349,22 +349,24 @@ def main(argv: list[str] | None = None) -> int:
                                          "table (rule factors' results/<campaign>/factors/<comparison>.csv)")
     v.add_argument("table", help="factor table (CSV)")
     v.add_argument("--out", required=True, help="figure (PNG)")
-    q = sub.add_parser("column", help="what a gauge reads per water column above it at the nearest wave probe, bin "
-                                      "by bin, for probe files with wave probes (the first file is the reference)")
-    q.add_argument("files", nargs="+", help="probe files: the reference first")
-    q.add_argument("--window", type=float, nargs=2, required=True, metavar=("S", "E"), help="window (s)")
-    q.add_argument("--probe", default="P1", help="the gauge (default P1)")
-    q.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
-    q.add_argument("--out", required=True, help="figure (PNG)")
-    q.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
-    w = sub.add_parser("wall", help="a wall gauge beside the interior gauges at its height, against the distance from "
-                                    "its wall where each solver samples (the first file is the reference)")
-    w.add_argument("files", nargs="+", help="probe files of one scene with interior gauges: the reference first")
-    w.add_argument("--window", type=float, nargs=2, required=True, metavar=("S", "E"), help="window (s)")
-    w.add_argument("--probe", default="P1", help="the wall gauge (default P1)")
-    w.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
-    w.add_argument("--out", required=True, help="figure (PNG)")
-    w.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+    def run_figure_parser(cmd: str, help_: str, files_help: str, probe_help: str) -> argparse.ArgumentParser:
+        """A figure command over probe files (the reference first) in one window at one gauge."""
+        f = sub.add_parser(cmd, help=help_)
+        f.add_argument("files", nargs="+", help=files_help)
+        f.add_argument("--window", type=float, nargs=2, required=True, metavar=("S", "E"), help="window (s)")
+        f.add_argument("--probe", default="P1", help=probe_help)
+        f.add_argument("--names", nargs="+", default=None, help="run names, one per file (default: the file names)")
+        f.add_argument("--out", required=True, help="figure (PNG)")
+        f.add_argument("--table", default=None, help="the figure's numbers (CSV; default: <out> with .csv)")
+        return f
+
+    run_figure_parser("column", "what a gauge reads per water column above it at the nearest wave probe, bin by bin, "
+                      "for probe files with wave probes (the first file is the reference)",
+                      "probe files: the reference first", "the gauge (default P1)")
+    w = run_figure_parser("wall", "a wall gauge beside the interior gauges at its height, against the distance from "
+                          "its wall where each solver samples (the first file is the reference)",
+                          "probe files of one scene with interior gauges: the reference first",
+                          "the wall gauge (default P1)")
     w.add_argument("--allow-partial", action="store_true", help="take runs that stopped early (complete = 0) over a "
                                                                 "window they still cover")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
