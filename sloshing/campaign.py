@@ -48,12 +48,7 @@ def snapshot_instants(camp: dict, comparison: dict) -> tuple[float, ...]:
 def has_interior_profile(camp: dict, comparison: dict, probe: str = "P1") -> bool:
     """Whether the comparison's reference scene has interior gauges at gauge ``probe``'s height
     (:func:`wall_profile_table` then has rows)."""
-    s = resolve_scene(camp["runs"][comparison["reference"]])
-    names = [g.name for g in s.gauges]
-    if probe not in names:
-        return False
-    z = s.gauge(probe).z_m
-    return any(g.interior and abs(g.z_m - z) < 1e-9 for g in s.gauges)
+    return bool(resolve_scene(camp["runs"][comparison["reference"]]).interior_at_height_of(probe))
 
 
 def check_campaign(name: str, camp: dict) -> None:
@@ -270,15 +265,12 @@ def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str]
     for n, path in zip(names, paths):
         ds = probes.open(path, allow_partial=allow_partial)
         s = scene.load(ds.attrs["scene"])
-        if probe not in [g.name for g in s.gauges]:
-            continue
-        z = s.gauge(probe).z_m
-        same = [g.name for g in s.gauges if (g.name == probe or g.interior) and abs(g.z_m - z) < 1e-9]
-        if len(same) < 2:
+        inner = s.interior_at_height_of(probe)
+        if not inner:
             continue
         dist = probes.sample_wall_distance_m(ds, s, wall_of=probe)
         m = metrics[metrics["run"] == n].set_index("probe")
-        for g in same:
+        for g in (probe, *inner):
             r = m.loc[g]
             rows.append({"comparison": comparison["name"], "run": n, "solver": ds.attrs["solver"],
                          "resolution_m": float(ds.attrs["resolution_m"]), "probe": g,

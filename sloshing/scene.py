@@ -224,6 +224,14 @@ class Scene:
             raise SceneError(f"gauge {name} at (x={g.x_m}, z={g.z_m}) m is {dist:.3g} m off the tank wall")
         return _inward_normal(self.section_polygon(), edge)
 
+    def interior_at_height_of(self, name: str) -> tuple[str, ...]:
+        """The interior gauges at gauge ``name``'s height (a wall profile's points, scene order); () when there are
+        none or the scene has no gauge ``name``."""
+        if name not in [g.name for g in self.gauges]:
+            return ()
+        z = self.gauge(name).z_m
+        return tuple(g.name for g in self.gauges if g.interior and abs(g.z_m - z) < 1e-9)
+
     def wall_distance_m(self, name: str) -> float:
         """Distance (m) from gauge ``name`` to the nearest wall of the section: 0 for a wall gauge."""
         g = self.gauge(name)

@@ -196,7 +196,7 @@ def case_from_scene(scene, dim: int, end_time=None, motion_dt=1e-3, motion=None)
     poly = np.asarray(scene.section_polygon(), dtype=float)
     gauges = []
     for g in scene.gauges:
-        normal = (0.0, 0.0) if getattr(g, "interior", False) else tuple(scene.gauge_normal(g.name))
+        normal = (0.0, 0.0) if g.interior else tuple(scene.gauge_normal(g.name))
         gauges.append(GaugeSpec(g.name, (g.x_m, g.y_m if dim == 3 else 0.0, g.z_m), normal))
     end = float(scene.end_time_s if end_time is None else end_time)
     try:   # a prescribed motion extends to any end; a table must cover the run (sloshing.motion refuses)
