@@ -21,6 +21,7 @@ import warp as wp  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 import sph  # noqa: E402
+from overrides import parse_sets  # noqa: E402
 
 
 def main():
@@ -33,9 +34,12 @@ def main():
     ap.add_argument("--lanes", type=int, default=None, help="threads per particle (default: solver's)")
     ap.add_argument("--lane-sums", default=None, choices=("tiles", "scratch"),
                     help="how lanes combine (RunConfig.lane_sums; default: the solver's)")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="any other RunConfig field, repeatable (benchmarks/overrides.py): --set list_lanes=8")
     ap.add_argument("--checkpoint", default=None, help="npz: resume from it if present; written when the budget stops the run")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
+    extra = parse_sets(ap, a.set)
     import sloshing.probes
     from sloshing import outputs
 
@@ -43,7 +47,7 @@ def main():
     for path in (a.out, partial) + ((a.checkpoint,) if a.checkpoint else ()):
         outputs.check_target(path)
     cfg = sph.RunConfig.flat(dim=a.dim, dp=a.dp, device=a.device, progress=True, lanes=a.lanes,
-                        **({"lane_sums": a.lane_sums} if a.lane_sums else {}))
+                        **({"lane_sums": a.lane_sums} if a.lane_sums else {}), **extra)
     t0 = time.perf_counter()
     s = sph.make_solver(a.scene, cfg)
     resumed = bool(a.checkpoint and os.path.exists(a.checkpoint))

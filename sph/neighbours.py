@@ -96,6 +96,119 @@ def build_lists(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Parti
         C.n_rebuilds[0] = C.n_rebuilds[0] + 1
 
 
+@wp.func
+def _box_candidates(G: CellGrid, c_lo: wp.vec3i, c_n: wp.vec3i):
+    """Candidates (slots) of a query box: the particles of all its cells, in visiting order."""
+    total = int(0)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        total += s1 - s0
+    return total
+
+
+@wp.func
+def _lane_span(total: int, lanes: int, lane: int):
+    """The candidates [lo, hi) of one lane: equal contiguous shares of the box's candidate sequence, so that the
+    lanes' matches, put one after the other in lane order, are the one-thread build's list (same order)."""
+    share = (total + lanes - 1) // lanes
+    lo = wp.min(lane * share, total)
+    return lo, wp.min(lo + share, total)
+
+
+@wp.func
+def _scan_span(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, i: int, p: wp.vec3,
+               bound_i: bool, c_lo: wp.vec3i, c_n: wp.vec3i, lo: int, hi: int, write: int, off_f: int, off_b: int):
+    """Matches among candidates [lo, hi) of particle i's box (build_lists' pair rule): counts of fluid and wall
+    neighbours; with ``write``, also stores them from entry off_f (fluid, forwards) and off_b (wall, from the
+    back)."""
+    r2max = prm.r_list * prm.r_list
+    nf = int(0)
+    nb = int(0)
+    base = int(0)
+    for kc in range(c_n[0] * c_n[1] * c_n[2]):
+        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        a = wp.max(s0, s0 + lo - base)
+        b = wp.min(s1, s0 + hi - base)
+        base += s1 - s0
+        for s in range(a, b):
+            j = G.ids[s]
+            if j != i and P.kind[j] != 2:
+                bound_j = P.kind[j] != 0
+                if not (bound_i and bound_j):
+                    d = p - pos[j]
+                    if wp.dot(d, d) < r2max:
+                        if bound_j:
+                            if write != 0:
+                                nbr_put(prm, L, i, prm.max_nbr - 1 - (off_b + nb), j)
+                            nb += 1
+                        else:
+                            if write != 0:
+                                nbr_put(prm, L, i, off_f + nf, j)
+                            nf += 1
+    return nf, nb
+
+
+@wp.kernel
+def count_list_lanes(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, lanes: int,
+                     counts: wp.array(dtype=wp.vec2i)):
+    """The list build split over `lanes` threads per particle, first pass: each lane counts the fluid and wall
+    matches in its share of the candidates (_lane_span) into counts[q lanes + lane] (q: the particle's place in
+    cell order)."""
+    t = wp.tid()
+    q = t // lanes
+    lane = t - q * lanes
+    i = G.ids[q]
+    nf = int(0)
+    nb = int(0)
+    if P.kind[i] != 2:                          # KIND_ASIDE: in no list
+        p = pos[i]
+        c_lo, c_n = query_box(G, p, prm.r_list)
+        lo, hi = _lane_span(_box_candidates(G, c_lo, c_n), lanes, lane)
+        nf, nb = _scan_span(prm, G, pos, P, L, i, p, P.kind[i] != 0, c_lo, c_n, lo, hi, 0, 0, 0)
+    counts[t] = wp.vec2i(nf, nb)
+
+
+@wp.kernel
+def fill_list_lanes(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Particles, L: Lists, C: Clock,
+                    lanes: int, counts: wp.array(dtype=wp.vec2i)):
+    """Second pass: each lane writes its matches after those of the lanes before it (the one-thread build's
+    entries, in its order); lane 0 writes the counts and the build position. An overflowing list writes no
+    entries (the run stops on ERR_NBR_OVERFLOW)."""
+    t = wp.tid()
+    q = t // lanes
+    lane = t - q * lanes
+    i = G.ids[q]
+    p = pos[i]
+    off_f = int(0)
+    off_b = int(0)
+    tot_f = int(0)
+    tot_b = int(0)
+    for k in range(lanes):
+        c = counts[q * lanes + k]
+        if k < lane:
+            off_f += c[0]
+            off_b += c[1]
+        tot_f += c[0]
+        tot_b += c[1]
+    over = tot_f + tot_b > prm.max_nbr
+    if not over and P.kind[i] != 2:
+        c_lo, c_n = query_box(G, p, prm.r_list)
+        lo, hi = _lane_span(_box_candidates(G, c_lo, c_n), lanes, lane)
+        _scan_span(prm, G, pos, P, L, i, p, P.kind[i] != 0, c_lo, c_n, lo, hi, 1, off_f, off_b)
+    if lane == 0:
+        if over:
+            L.n_fluid[i] = 0
+            L.n_bound[i] = 0
+            raise_error(C, ERR_NBR_OVERFLOW, i, p)
+        else:
+            L.n_fluid[i] = tot_f
+            L.n_bound[i] = tot_b
+        L.pos_build[i] = p
+    if t == 0:
+        C.rebuild_flag[0] = 0
+        C.n_rebuilds[0] = C.n_rebuilds[0] + 1
+
+
 def brute_force_pairs(pos: np.ndarray, kind: np.ndarray, radius: float) -> set:
     """Reference: set of (i, j) pairs with |r_i - r_j| < radius, same kind rule as build_lists."""
     d = pos[:, None, :] - pos[None, :, :]
