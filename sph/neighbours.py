@@ -120,31 +120,33 @@ def _scan_span(prm: Params, G: CellGrid, pos: wp.array(dtype=wp.vec3), P: Partic
                bound_i: bool, c_lo: wp.vec3i, c_n: wp.vec3i, lo: int, hi: int, write: int, off_f: int, off_b: int):
     """Matches among candidates [lo, hi) of particle i's box (build_lists' pair rule): counts of fluid and wall
     neighbours; with ``write``, also stores them from entry off_f (fluid, forwards) and off_b (wall, from the
-    back)."""
+    back). One flat loop over the span, a cursor stepping through the cells: every lane of a warp runs the same
+    number of iterations (a loop per cell would run each cell's whole length in any lane that has a part of it)."""
     r2max = prm.r_list * prm.r_list
     nf = int(0)
     nb = int(0)
-    base = int(0)
-    for kc in range(c_n[0] * c_n[1] * c_n[2]):
-        s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
-        a = wp.max(s0, s0 + lo - base)
-        b = wp.min(s1, s0 + hi - base)
-        base += s1 - s0
-        for s in range(a, b):
-            j = G.ids[s]
-            if j != i and P.kind[j] != 2:
-                bound_j = P.kind[j] != 0
-                if not (bound_i and bound_j):
-                    d = p - pos[j]
-                    if wp.dot(d, d) < r2max:
-                        if bound_j:
-                            if write != 0:
-                                nbr_put(prm, L, i, prm.max_nbr - 1 - (off_b + nb), j)
-                            nb += 1
-                        else:
-                            if write != 0:
-                                nbr_put(prm, L, i, off_f + nf, j)
-                            nf += 1
+    kc = int(0)
+    s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+    base = int(0)                              # candidate index of slot s0
+    for c in range(lo, hi):
+        while c - base >= s1 - s0:
+            base += s1 - s0
+            kc += 1
+            s0, s1 = box_cell_slots(G, c_lo, c_n, kc)
+        j = G.ids[s0 + c - base]
+        if j != i and P.kind[j] != 2:
+            bound_j = P.kind[j] != 0
+            if not (bound_i and bound_j):
+                d = p - pos[j]
+                if wp.dot(d, d) < r2max:
+                    if bound_j:
+                        if write != 0:
+                            nbr_put(prm, L, i, prm.max_nbr - 1 - (off_b + nb), j)
+                        nb += 1
+                    else:
+                        if write != 0:
+                            nbr_put(prm, L, i, off_f + nf, j)
+                        nf += 1
     return nf, nb
 
 
