@@ -21,8 +21,8 @@ export PYTHONPATH=/tmp/site:$PWD:/tmp/whl PYTHONUNBUFFERED=1
 export WARP_CACHE_PATH=/tmp/kcache   # seeded by the stage call from .gpu/kcache (benchmarks/warm_cuda_cache.py)
 phase=${1:-profile}
 case $phase in
-  stage|carry|mini|quick|profile|one|compare|bar|trees|listbuild|finish|paper|sweep|batch|twophase|tp3d|verify|workflow) ;;
-  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar trees listbuild finish paper sweep batch twophase tp3d verify workflow)" >&2; exit 2 ;;
+  stage|carry|mini|quick|profile|one|compare|bar|trees|finish|paper|sweep|batch|twophase|tp3d|verify|workflow) ;;
+  *) echo "gpu_session.sh: unknown phase '$phase' (stage carry mini quick profile one compare bar trees finish paper sweep batch twophase tp3d verify workflow)" >&2; exit 2 ;;
 esac
 f() { grep -v "^Module\|^Warp\|^   \|^     "; }
 if [ "$phase" = stage ]; then
@@ -75,7 +75,6 @@ paper_run() {
   local budget=$(( $1 - (SECONDS - t0) - 45 ))
   local setup=""   # the solver's CUDA defaults unless a compare call on this machine picked a faster set-up
   [ -f /tmp/best_lanes_2d ] && setup="--lanes $(cat /tmp/best_lanes_2d) --lane-sums $(cat /tmp/best_sums_2d 2>/dev/null || echo scratch)"
-  [ -f /tmp/best_sets_2d ] && setup="$(cat /tmp/best_sets_2d)"   # a listbuild call's pick (its options, lanes included)
   timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda $setup \
       --wall-budget $budget --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 \
       | f | tee $OUT/paper.log | tail -30
@@ -172,26 +171,6 @@ trees)     # variants as committed trees, same card, same call: TREES2D / TREES3
   for r in $(seq 1 ${REPS:-2}); do for t in ${TREES2D:-base new}; do tp $t ${t}_2d_$r 2 0.8e-3 3000 10; done; done
   for t in ${TREES3D:-}; do tp $t ${t}_3d_1 3 1.6e-3 60 2; done
   for t in ${TREES2P:-}; do tp $t ${t}_2p_1 2 1.6e-3 1000 5 --set phases=2 --set two_phase=riemann; done
-  tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
-  ;;
-listbuild) # the list build's lanes (Tuning.list_lanes) and the 2D Verlet skin, same card, same call: 2D p25 sway dp
-           # 0.8 mm (3,000 captured steps, REPS times in alternating order), 3D dp 1.6 mm (60 steps); the fastest 2D and
-           # 3D set-ups go to /tmp/best_sets_2d (the paper phase runs with it) and /tmp/best_args_3d (the sweep's)
-  mkdir -p $OUT/prof
-  lb() {   # name, then sph_profile.py options
-    local name=$1; shift
-    timeout 150 python3 benchmarks/sph_profile.py --device cuda --lanes 4 "$@" --out $OUT/prof/$name.json 2>&1 | f \
-        | grep -o '"us_per_step": [0-9.]*' | sed "s|^|$name |"
-  }
-  for r in $(seq 1 ${REPS:-2}); do
-    for ll in ${LL2D:-1 4 8 16 32}; do lb 2d_ll${ll}_skin0.3_$r --dim 2 --dp 0.8e-3 --steps 3000 --reps 10 --set list_lanes=$ll; done
-    for ll in ${LLSKIN:-8 16}; do lb 2d_ll${ll}_skin0.15_$r --dim 2 --dp 0.8e-3 --steps 3000 --reps 10 --set list_lanes=$ll \
-        --set skin_h=0.15 --set fallback_rebuild_every=5; done
-  done
-  for ll in ${LL3D:-1 8 16 32}; do lb 3d_ll$ll --dim 3 --dp 1.6e-3 --steps 60 --reps 2 --set list_lanes=$ll; done
-  python3 benchmarks/pick_lanes.py $OUT/prof/2d_*.json --sets > /tmp/best_sets_2d
-  python3 benchmarks/pick_lanes.py $OUT/prof/3d_*.json --throughput-args 3 > /tmp/best_args_3d
-  echo "2D pick: $(cat /tmp/best_sets_2d); 3D pick: $(cat /tmp/best_args_3d)"
   tar -cf $OUT/profiles.tar -C $OUT prof && rm -r $OUT/prof
   ;;
 finish)    # a short session: answers, the 2D paper run to its end (solver defaults), then the

@@ -114,9 +114,6 @@ class Tuning:
     """list layout: 'columns' = entry k of i at [k, i], 'rows' = [i, k]; auto: columns for one lane"""
     grid_cell_factor: float = 1.0
     """cell-list cell = factor x list radius [-]"""
-    list_lanes: int | None = None
-    """threads per particle in the neighbour-list build (None: 1 on the CPU, LIST_LANES_CUDA[dim] on CUDA); the
-    lists come out the same entry for entry (sph/neighbours.py fill_list_lanes)"""
     steps_per_graph: int = 100
     """CUDA: steps captured per graph launch"""
     fuse_corrector: bool = True
@@ -306,8 +303,6 @@ class RunConfig:
         positive("gauge_min_kernel_sum", ga.gauge_min_kernel_sum)
         if tu.lanes is not None and (int(tu.lanes) != tu.lanes or not 1 <= tu.lanes <= 256):
             raise ValueError(f"lanes must be an integer in [1, 256], got {tu.lanes}")
-        if tu.list_lanes is not None and (int(tu.list_lanes) != tu.list_lanes or not 1 <= tu.list_lanes <= 256):
-            raise ValueError(f"list_lanes must be an integer in [1, 256], got {tu.list_lanes}")
         if nu.skin_h is not None and not (0 < nu.skin_h <= 2.0):
             raise ValueError(f"skin_h must be in (0, 2] (in units of h), got {nu.skin_h}")
         if nu.fallback_rebuild_every is not None and (int(nu.fallback_rebuild_every) != nu.fallback_rebuild_every
@@ -375,8 +370,7 @@ class RunConfig:
         out = self.as_flat()
         for k in ("end_time", "device", "check_every_s", "progress", "preset",   # a preset's effect is in its values
                   "restart_file", "restart_every_s", "wall_limit_s",
-                  "fuse_corrector",      # the same arithmetic either way (tests/test_sph_fused.py)
-                  "list_lanes"):         # the same lists either way (tests/test_sph_neighbours.py)
+                  "fuse_corrector"):     # the same arithmetic either way (tests/test_sph_fused.py)
             out.pop(k)
         return out
 
@@ -390,8 +384,6 @@ _GROUP_TYPES = {"physics": Physics, "numerics": Numerics, "gauges": Gauges, "tun
 #   3D dp 1.6 mm, 2.15 M particles: 1 lane columns 52.4, rows 59.0, scratch 4 lanes 65.1, 8 58.1
 # lanes per particle in the interaction pass (lane_sums "scratch"):
 LANES_CUDA = {2: 4, 3: 4}
-# threads per particle in the list build on CUDA (Tuning.list_lanes; to be measured: benchmarks/sph_profile.py)
-LIST_LANES_CUDA = {2: 8, 3: 8}
 # (skin_h, fallback_rebuild_every): 3D with the thinner skin and twice the rebuilds, 70.4 steps/s against 65.1
 # (fewer list entries, (2.15/2.3)^3 = 0.82); the skin guard allows the same speed: a particle may move 0.4 skin_h h
 # in rebuild_every - 1 steps of dt = cfl h / c0, i.e. |v| < 0.4 skin_h c0 / (cfl (K - 1)) = 0.075 c0 (0.15, 5)

@@ -31,7 +31,7 @@ from . import integrator as _int
 from . import interaction as _inter
 from . import neighbours as _nb
 from .cells import CellList
-from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, LIST_LANES_CUDA, NBR_CPU, NBR_CUDA, RunConfig
+from .config import KIND_BOUND, KIND_FLUID, LANES_CUDA, NBR_CPU, NBR_CUDA, RunConfig
 from .eos import MaterialSpec, density_from_pressure_np, hydrostatic_density_np, material_table
 from .geometry import Case, InputError, check_resolution, generate_particles, inward_planes
 from .kernels import alpha_d, smoothing_length
@@ -146,7 +146,6 @@ class ListPolicy:
     max_nbr: int                   # entries per particle
     lanes: int                     # threads per particle in the interaction pass
     transposed: bool               # list layout: entry k of i at [k, i]
-    list_lanes: int = 1            # threads per particle in the list build
 
 
 def list_policy(cfg: RunConfig, device, h: float) -> ListPolicy:
@@ -165,8 +164,7 @@ def list_policy(cfg: RunConfig, device, h: float) -> ListPolicy:
     lanes = int(tu.lanes if tu.lanes is not None else (LANES_CUDA[dim] if device.is_cuda else 1))
     # lanes read a particle's adjacent entries (rows); one thread per particle reads across particles (columns)
     layout = tu.nbr_layout if tu.nbr_layout != "auto" else ("rows" if lanes > 1 else "columns")
-    list_lanes = int(tu.list_lanes if tu.list_lanes is not None else (LIST_LANES_CUDA[dim] if device.is_cuda else 1))
-    return ListPolicy(skin, every, r_list, max_nbr, lanes, layout == "columns", list_lanes)
+    return ListPolicy(skin, every, r_list, max_nbr, lanes, layout == "columns")
 
 
 def initial_particles_two_phase(case: Case, cfg: RunConfig, mats: list, cohesion: float) -> dict:
@@ -460,8 +458,6 @@ class Solver:
         self._perm = wp.zeros(n, dtype=int, device=dev)
         if self.lanes > 1 and config.tuning.lane_sums == "scratch":
             self._lane_part = wp.zeros(n * self.lanes, dtype=SCHEMES[scheme].vec_sums, device=dev)
-        if lp.list_lanes > 1:
-            self._list_counts = wp.zeros(n * lp.list_lanes, dtype=wp.vec2i, device=dev)
         self.rebuild_every = rebuild_schedule(config, dev, lp.fallback_rebuild_every)
         self.skin_overruns = 0        # overruns the lists were rebuilt for (check_error, Numerics.skin_overrun)
         self.configured_rebuild_every = self.rebuild_every
@@ -492,16 +488,8 @@ class Solver:
         st = self.state
         pos = st.pos_build if at_build_positions else st.pos
         self.cells.build(pos)
-        m, ll = self.model, self.lists_policy.list_lanes
-        if ll > 1:
-            wp.launch(_nb.count_list_lanes, self.n * ll, inputs=[m.params, self.cells.grid, pos, st.particles,
-                                                                 st.lists, ll, self._list_counts], device=self.device)
-            wp.launch(_nb.fill_list_lanes, self.n * ll, inputs=[m.params, self.cells.grid, pos, st.particles,
-                                                                st.lists, st.clock, ll, self._list_counts],
-                      device=self.device)
-        else:
-            wp.launch(_nb.build_lists, self.n, inputs=[m.params, self.cells.grid, pos, st.particles, st.lists,
-                                                       st.clock], device=self.device)
+        wp.launch(_nb.build_lists, self.n, inputs=[self.model.params, self.cells.grid, pos, st.particles, st.lists,
+                                                   st.clock], device=self.device)
 
     def interact(self, want_dt: int, correct: bool = False):
         """The scheme's interaction pass: rates (and, with want_dt, the dt reduction) for every particle; with
@@ -1127,8 +1115,7 @@ class Solver:
         return (f"[sph] done: {self.n} particles ({self.n_fluid} fluid), {steps} steps, "
                 f"t = {self.time_now():.4f} s, wall {self.wall_time:.1f} s, {rate:.3e} particle-steps/s "
                 f"({self.n_fluid * steps / max(self.wall_time, 1e-9):.3e} fluid), "
-                f"{int(self.state.n_rebuilds.numpy()[0])} list rebuilds, {self.lanes} lane(s)/particle "
-                f"({self.lists_policy.list_lanes} in the list build), device {self.device}"
+                f"{int(self.state.n_rebuilds.numpy()[0])} list rebuilds, {self.lanes} lane(s)/particle, device {self.device}"
                 + (f"; {self.skin_overruns} skin overrun(s) repaired, rebuilding every {self.rebuild_every} step(s) at the end"
                    if self.skin_overruns else "")
                 + (f"; {self.set_aside_count()} stray particle(s) set aside (first: {self.set_aside_first()})"

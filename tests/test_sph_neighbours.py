@@ -38,54 +38,6 @@ def test_lists_equal_brute_force(dim, lanes, cell):
     assert int(s.state.n_fluid.numpy().sum() + s.state.n_bound.numpy().sum()) == len(got)     # no particle listed twice
 
 
-def _jittered_box_solver(dim, **kw):
-    case = sph.box_case("box", 0.1, 0.06, 0.05, 0.04, length=0.04)
-    s = sph.Solver(case, sph.RunConfig.flat(dim=dim, dp=0.005 if dim == 2 else 0.008, device="cpu", progress=False,
-                                       **kw))
-    rng = np.random.default_rng(7)
-    pos = s.state.pos.numpy()
-    jitter = rng.normal(scale=0.3 * s.model.dp, size=pos.shape).astype(np.float32)
-    if dim == 2:
-        jitter[:, 1] = 0
-    kind = s.state.kind.numpy()
-    pos[kind == 0] += jitter[kind == 0]
-    kind[np.flatnonzero(kind == 0)[5]] = 2          # one fluid particle set aside (KIND_ASIDE): in no list
-    s.state.pos.assign(pos)
-    s.state.kind.assign(kind)
-    s.refresh_packed()
-    s.rebuild_lists()
-    return s
-
-
-@pytest.mark.parametrize("list_lanes", [2, 3, 8, 32])
-@pytest.mark.parametrize("lanes", [1, 4])     # both list layouts
-@pytest.mark.parametrize("dim", [2, 3])
-def test_lane_split_list_build_is_the_one_thread_build(dim, lanes, list_lanes):
-    # the lanes' shares of each box's candidates are contiguous and put back in lane order, so the lists must be
-    # the one-thread kernel's entry for entry (same order: the pair sums repeat bit for bit), not just the same set
-    one = _jittered_box_solver(dim, lanes=lanes, list_lanes=1)
-    split = _jittered_box_solver(dim, lanes=lanes, list_lanes=list_lanes)
-    assert split.lists_policy.list_lanes == list_lanes
-    nf, nb = one.state.n_fluid.numpy(), one.state.n_bound.numpy()
-    assert nf.max() > list_lanes and nb.max() > 0        # every lane has candidates; walls are listed
-    np.testing.assert_array_equal(split.state.n_fluid.numpy(), nf)
-    np.testing.assert_array_equal(split.state.n_bound.numpy(), nb)
-    a = one.state.nbr.numpy() if lanes > 1 else one.state.nbr.numpy().T       # rows: particle i's entries
-    b = split.state.nbr.numpy() if lanes > 1 else split.state.nbr.numpy().T
-    w = a.shape[1]
-    for i in range(one.n):
-        np.testing.assert_array_equal(b[i, :nf[i]], a[i, :nf[i]])
-        np.testing.assert_array_equal(b[i, w - nb[i]:], a[i, w - nb[i]:])
-    np.testing.assert_array_equal(split.state.pos_build.numpy(), one.state.pos_build.numpy())
-    assert int(split.state.n_rebuilds.numpy()[0]) == int(one.state.n_rebuilds.numpy()[0])
-
-
-def test_lane_split_list_build_reports_an_overflow():
-    s = _jittered_box_solver(2, list_lanes=8, max_neighbours=8)
-    with pytest.raises(sph.solver.SimulationError, match="neighbour list overflow"):
-        s.check_error()
-
-
 @wp.kernel
 def _count_within(G: CellGrid, pos: wp.array(dtype=wp.vec3), r: float, count: wp.array(dtype=int)):
     """Neighbours of each point closer than r, found through the cell queries the solver's kernels use."""
@@ -165,17 +117,6 @@ def test_fixed_interval_rebuild_matches_adaptive():
     s2.run_steps(200)
     assert s1.steps_done() == s2.steps_done() == 200
     np.testing.assert_allclose(s1.state.pos.numpy(), s2.state.pos.numpy(), atol=1e-5)
-
-
-def test_lane_split_list_build_repeats_the_flow_bit_for_bit():
-    # the same lists entry for entry, so the same pair sums in the same order: a dam break through 30 list
-    # rebuilds must come out identical, not merely close
-    s1, s2 = _dam(5), _dam(5, list_lanes=8)
-    s1.run_steps(150)
-    s2.run_steps(150)
-    assert int(s2.state.n_rebuilds.numpy()[0]) == int(s1.state.n_rebuilds.numpy()[0]) >= 30
-    for name in ("pos", "vel", "rho"):
-        np.testing.assert_array_equal(getattr(s2.state, name).numpy(), getattr(s1.state, name).numpy())
 
 
 def test_skin_guard_stops_a_stale_list():
