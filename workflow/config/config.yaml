@@ -244,13 +244,18 @@ campaigns:
       sph-mdbc-floor: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01}}
       # (its dp 0.8 mm twin ran to 12.86 s of 18 s in the device time there was, 2026-12-24, and is left out so that
       # the campaign's plain command starts no GPU-length run on a CPU box: docs/results/interior)
+      # mDBC + floor with preset accurate's three settings (coefsound 20, alpha 0.01, Fourtakas): the wall fix and the
+      # flow fix together, at both dp
+      sph-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      sph-dp0.8mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
       # not sph-mdbc: on one H100 (2026-12-24, tree d46699a) it set aside more strays than its 1 % budget at 15.16 s
       # (gap-fine's run of the same settings reached 18 s with 38), so its file does not cover the window
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
-         candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc-floor, sph-dp0.8mm, sph-dp0.8mm-accurate]}
+         candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc-floor, sph-mdbc-floor-accurate, sph-dp0.8mm,
+                      sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor-accurate]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
@@ -265,6 +270,7 @@ campaigns:
       # ran as one batch with a dp 0.8 mm twin on one H100 (2026-12-24, tree 77c3002, two calls, 300 + 120 s job
       # limits): it finished 18 s, the twin stopped at 12.86 s and was taken out (above)
       gpu-interior-mdbc-1.6mm: [sph-mdbc-floor]
+      gpu-interior-mdbc-accurate: [sph-mdbc-floor-accurate, sph-dp0.8mm-mdbc-floor-accurate]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
