@@ -95,6 +95,10 @@ campaigns:
       p25-sway-sph2d-0.8mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008}
       p25-sway-sph2d-0.8mm-mdbc: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {boundary: mdbc}}
       p25-sway-sph3d-1.6mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 3, resolution_m: 0.0016}
+      # the interior campaign's best wall and flow settings (mDBC + rho0 floor, coefsound 20, alpha 0.01, Fourtakas) at
+      # the paper's length: does the P1 gap of the paper settings close over 25-35 s? (issue #14 items 3-4)
+      p25-sway-sph2d-1.6mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      p25-sway-sph2d-0.8mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       # Fig. 6 coefsound set (roll, 25 %)
       p25-roll-sph2d-cs20: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {coefsound: 20}}
       p25-roll-sph2d-cs40: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {coefsound: 40}}
@@ -122,7 +126,8 @@ campaigns:
       # the SPH dp series against the interFoam meshes and their GCI band, before the rest of the fine runs exist
       - {name: p25-sway-dp, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm,
-                      p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-1.6mm-air]}
+                      p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-1.6mm-air,
+                      p25-sway-sph2d-1.6mm-mdbc-floor-accurate, p25-sway-sph2d-0.8mm-mdbc-floor-accurate]}
       - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p25-roll-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-mokos]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
@@ -152,6 +157,7 @@ campaigns:
       gpu-2d-fine:
         [p25-sway-sph2d-0.8mm-mdbc, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm,
          p25-sway-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-air]
+      gpu-2d-best: [p25-sway-sph2d-0.8mm-mdbc-floor-accurate, p25-sway-sph2d-1.6mm-mdbc-floor-accurate]
       gpu-2d-mokos: [p25-sway-sph2d-0.8mm-mokos, p25-roll-sph2d-0.8mm-mokos, p50-sway-sph2d-0.8mm-mokos,
                      p50-roll-sph2d-0.8mm-mokos]
 
