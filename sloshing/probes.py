@@ -483,7 +483,8 @@ def open(path: str | Path, *, allow_partial: bool = False) -> xr.Dataset:  # noq
     if not allow_partial and not is_complete(ds):
         reached = ds.attrs.get("sim_time_reached_s", float(ds["time"].values[-1]))
         raise ProbeContractError(f"{path}: a partial result (complete = 0, ends at t = {float(reached):g} s); "
-                                 "refused unless allow_partial=True")
+                                 "refused unless partial results are asked for (allow_partial=True; the "
+                                 "CLI's --allow-partial where a command has it)")
     return ds
 
 
