@@ -128,6 +128,11 @@ campaigns:
          candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-4.0mm, p25-sway-sph2d-3.2mm, p25-sway-sph2d-2.4mm,
                       p25-sway-sph2d-1.6mm, p25-sway-sph2d-0.8mm, p25-sway-sph2d-1.6mm-air,
                       p25-sway-sph2d-1.6mm-mdbc-floor-accurate, p25-sway-sph2d-0.8mm-mdbc-floor-accurate]}
+      # the runs of batch gpu-2d-best against the reference and its mesh series alone, so that it can be made
+      # without the rest of the paper campaign's SPH runs (their numbers over this window: docs/results/dp)
+      - {name: p25-sway-best, reference: p25-sway-of-3mm, window_s: [15.0, 35.0],
+         candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-sph2d-1.6mm-mdbc-floor-accurate,
+                      p25-sway-sph2d-0.8mm-mdbc-floor-accurate]}
       - {name: p25-roll, reference: p25-roll-of-3mm, window_s: [15.0, 35.0],
          candidates: [p25-roll-of-6mm, p25-roll-of-4mm, p25-roll-of-2mm, p25-roll-sph2d-cs20, p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80, p25-roll-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-mokos]}
       - {name: p50-sway, reference: p50-sway-of-3mm, window_s: [15.0, 35.0],
@@ -248,8 +253,9 @@ campaigns:
       sph-mdbc:     {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, stray_max_fraction: 0.01}}
       # mDBC with DualSPHysics' wall-density floor (max(rho, rho0), the hard campaign's steadier variant), at both dp
       sph-mdbc-floor: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01}}
-      # (its dp 0.8 mm twin ran to 12.86 s of 18 s in the device time there was, 2026-12-24, and is left out so that
-      # the campaign's plain command starts no GPU-length run on a CPU box: docs/results/interior)
+      # its dp 0.8 mm twin ran to 12.86 s of 18 s in the device time there was (2026-12-24) and was resumed from its
+      # restart file on 2026-12-25 (batch gpu-interior-mdbc-0.8mm; docs/results/interior)
+      sph-dp0.8mm-mdbc-floor: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01}}
       # mDBC + floor with preset accurate's three settings (coefsound 20, alpha 0.01, Fourtakas): the wall fix and the
       # flow fix together, at both dp
       sph-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
@@ -277,6 +283,7 @@ campaigns:
       # limits): it finished 18 s, the twin stopped at 12.86 s and was taken out (above)
       gpu-interior-mdbc-1.6mm: [sph-mdbc-floor]
       gpu-interior-mdbc-accurate: [sph-mdbc-floor-accurate, sph-dp0.8mm-mdbc-floor-accurate]
+      gpu-interior-mdbc-0.8mm: [sph-dp0.8mm-mdbc-floor]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
