@@ -267,7 +267,7 @@ campaigns:
       # (gap-fine's run of the same settings reached 18 s with 38), so its file does not cover the window
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc-floor, sph-mdbc-floor-accurate, sph-dp0.8mm,
-                      sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor-accurate]}
+                      sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor, sph-dp0.8mm-mdbc-floor-accurate]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
