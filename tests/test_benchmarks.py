@@ -43,6 +43,21 @@ def test_pick_lanes_picks_the_fastest_row(tmp_path):
     assert r.returncode == 0 and r.stdout.split() == ["4", "scratch"]
 
 
+def test_pick_lanes_sets_gives_the_fastest_rows_options(tmp_path):
+    f = tmp_path / "p.json"
+    f.write_text(json.dumps([{"lanes": 4, "steps_per_s": 10.0, "config_overrides": {"skin_h": 0.15}},
+                             {"lanes": 4, "steps_per_s": 12.0, "config_overrides": {"grid_cell_factor": 0.5}}]))
+    r = _run([str(ROOT / "benchmarks/pick_lanes.py"), str(f), "--sets"], tmp_path)
+    assert r.returncode == 0 and r.stdout.split() == ["--lanes", "4", "--set", "grid_cell_factor=0.5"]
+
+
+def test_paper_run_refuses_a_bad_set_option_before_the_run(tmp_path):
+    r = _run([str(ROOT / "benchmarks/paper_run.py"), "--device", "cpu", "--dp", "0.01", "--set", "nosuchfield=1",
+              "--out", str(tmp_path / "p.nc")], tmp_path, timeout=60)
+    assert r.returncode == 2 and "expected FIELD=VALUE" in r.stderr
+    assert not list(tmp_path.glob("p*.nc"))
+
+
 def test_paper_run_refuses_a_foreign_checkpoint_before_writing(tmp_path):
     ck = tmp_path / "ck.npz"
     ck.write_bytes(b"not a restart file")
