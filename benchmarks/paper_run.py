@@ -35,7 +35,7 @@ def main():
     ap.add_argument("--lane-sums", default=None, choices=("tiles", "scratch"),
                     help="how lanes combine (RunConfig.lane_sums; default: the solver's)")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
-                    help="any other RunConfig field, repeatable (benchmarks/overrides.py): --set list_lanes=8")
+                    help="any other RunConfig field, repeatable (benchmarks/overrides.py): --set skin_h=0.15")
     ap.add_argument("--checkpoint", default=None, help="npz: resume from it if present; written when the budget stops the run")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()

@@ -96,7 +96,7 @@ campaigns:
       p25-sway-sph2d-0.8mm-mdbc: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {boundary: mdbc}}
       p25-sway-sph3d-1.6mm: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 3, resolution_m: 0.0016}
       # the interior campaign's best wall and flow settings (mDBC + rho0 floor, coefsound 20, alpha 0.01, Fourtakas) at
-      # the paper's length: does the P1 gap of the paper settings close over 25-35 s? (issue #14 items 3-4)
+      # the paper's length: does the P1 gap of the paper settings close over 15-35 s? (issue #14 items 3-4)
       p25-sway-sph2d-1.6mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       p25-sway-sph2d-0.8mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       # Fig. 6 coefsound set (roll, 25 %)
@@ -237,7 +237,7 @@ campaigns:
       gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]
 
   interior:
-    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 mm (the paper's settings, preset accurate, mDBC walls) and 0.8 mm (the paper's settings, preset accurate) as two GPU batches."
+    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 and 0.8 mm (the paper's settings, preset accurate, mDBC walls with the rho0 floor, and the last two together) as GPU batches."
     on_divergence: record
     runs:
       of-6mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
@@ -279,8 +279,8 @@ campaigns:
     sph_batches:
       gpu-interior-1.6mm: [sph-base, sph-accurate, sph-mdbc]
       gpu-interior-0.8mm: [sph-dp0.8mm, sph-dp0.8mm-accurate]
-      # ran as one batch with a dp 0.8 mm twin on one H100 (2026-12-24, tree 77c3002, two calls, 300 + 120 s job
-      # limits): it finished 18 s, the twin stopped at 12.86 s and was taken out (above)
+      # ran as one batch with its dp 0.8 mm twin on one H100 (2026-12-24, tree 77c3002, two calls, 300 + 120 s job
+      # limits): it finished 18 s, the twin stopped at 12.86 s with a restart file, resumed on 2026-12-25 (below)
       gpu-interior-mdbc-1.6mm: [sph-mdbc-floor]
       gpu-interior-mdbc-accurate: [sph-mdbc-floor-accurate, sph-dp0.8mm-mdbc-floor-accurate]
       gpu-interior-mdbc-0.8mm: [sph-dp0.8mm-mdbc-floor]
