@@ -246,6 +246,30 @@ def column_table(comparison: dict, paths: list[str], probe: str = "P1", allow_pa
                                        "column_lo_m", "column_hi_m", "ratio", "share", "t_start_s", "t_end_s"])
 
 
+CYCLE_PEAK_COLUMNS = ["run", "solver", "resolution_m", "probe", "cycle", "cycle_start_s", "peak_pa"]
+
+
+def cycle_peak_table(datasets: dict[str, xr.Dataset], t_start: float, t_end: float, period: float,
+                     probe: str = "P1") -> pd.DataFrame:
+    """The per-cycle maxima behind the mean peak (``sloshing.metrics.cycle_peaks``, the cycles of :func:`compare`:
+    at most the paper's nine from ``t_start``) of gauge ``probe`` in each run (name -> probe dataset), one row per
+    run and cycle [Pa]. A run without the gauge is refused in one line."""
+    n = _n_cycles(period, t_start, t_end)
+    if n < 1:
+        raise ValueError(f"the window [{t_start:g}, {t_end:g}] s holds no whole excitation period ({period} s)")
+    rows = []
+    for name, ds in datasets.items():
+        if probe not in ds["probe"].values:
+            raise ValueError(f"{name}: no gauge {probe} (gauges: {', '.join(map(str, ds['probe'].values))})")
+        metrics.data_window({name: ds["time"].values}, t_start, t_start + n * period)
+        pk = metrics.cycle_peaks(ds["pressure"].sel(probe=probe), period, t_start, n)
+        for k in range(n):
+            rows.append({"run": name, "solver": ds.attrs["solver"], "resolution_m": float(ds.attrs["resolution_m"]),
+                         "probe": probe, "cycle": k, "cycle_start_s": float(pk["cycle_start"][k]),
+                         "peak_pa": float(pk[k])})
+    return pd.DataFrame(rows, columns=CYCLE_PEAK_COLUMNS)
+
+
 WALL_PROFILE_COLUMNS = ["comparison", "run", "solver", "resolution_m", "probe", "distance_m", "mean_pa", "mean_peak_pa",
                         "lag_s", "column_pressure_vs_reference", "wet_fraction", "dry"]
 

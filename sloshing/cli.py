@@ -13,6 +13,8 @@
 ``python -m sloshing wall <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
 [--probe P1] [--allow-partial]``  a wall gauge beside the interior gauges at its height, against the distance from
 its wall where each solver samples
+``python -m sloshing peaks <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
+[--probe P1]``  each cycle's peak behind the mean peak, run by run, with its mean and median
 """
 
 from __future__ import annotations
@@ -227,6 +229,29 @@ def wall_figure(files: list[str], names: list[str] | None, window: tuple[float, 
     print(f"wrote {out} and {table_out}")
 
 
+def peaks_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
+                 table_out: str | None) -> None:
+    """``python -m sloshing peaks``: sloshing.campaign.cycle_peak_table of probe files (the first is the reference,
+    whose scene gives the excitation period) over ``window`` (s) at ``probe``, as a table (CSV, default <out> with
+    .csv) and sloshing.plots.cycle_peaks' figure, each written whole or not at all; prints each run's mean (the
+    paper's mean peak) and median of the cycle peaks."""
+    from sloshing import campaign, outputs, plots, probes
+
+    names, table_out = _figure_inputs(files, names, out, table_out)
+    dss = [probes.open(f) for f in files]
+    period = _period_or_scene(None, dss[0])
+    if period is None:
+        raise ValueError(f"{files[0]}: its scene has no excitation (motion_frequency_hz): no cycles to take peaks in")
+    t = campaign.cycle_peak_table(dict(zip(names, dss)), float(window[0]), float(window[1]), period, probe)
+    with outputs.replacing(table_out) as tmp:
+        t.to_csv(tmp, index=False)
+    plots.cycle_peaks(t, out, reference=names[0])
+    for run, g in t.groupby("run", sort=False):
+        print(f"{run}: {len(g)} cycles of {period:.6g} s, mean peak {g['peak_pa'].mean():.1f} Pa, "
+              f"median {g['peak_pa'].median():.1f} Pa")
+    print(f"wrote {out} and {table_out}")
+
+
 def column_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
                   table_out: str | None) -> None:
     """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
@@ -367,6 +392,9 @@ def main(argv: list[str] | None = None) -> int:
                           "its wall where each solver samples (the first file is the reference)",
                           "probe files of one scene with interior gauges: the reference first",
                           "the wall gauge (default P1)")
+    run_figure_parser("peaks", "each cycle's peak pressure behind the mean peak (the paper's cycles), run by run, with "
+                      "its mean and median (the first file is the reference)", "probe files: the reference first",
+                      "the gauge (default P1)")
     w.add_argument("--allow-partial", action="store_true", help="take runs that stopped early (complete = 0) over a "
                                                                 "window they still cover")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
@@ -415,6 +443,8 @@ def main(argv: list[str] | None = None) -> int:
             viscosity_figure(args.table, args.out)
         elif args.cmd == "column":
             column_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
+        elif args.cmd == "peaks":
+            peaks_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
         elif args.cmd == "wall":
             wall_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table, args.allow_partial)
         elif args.cmd == "metrics":

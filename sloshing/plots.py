@@ -516,6 +516,30 @@ def wall_profile(table: pd.DataFrame, path: str | Path, reference: str | None = 
     return _save(fig, path)
 
 
+def cycle_peaks(table: pd.DataFrame, path: str | Path, reference: str | None = None) -> Path:
+    """Each cycle's maximum pressure at one gauge (``sloshing.campaign.cycle_peak_table``), one line per run, with
+    each run's mean (the paper's mean peak, dashed) and median (dotted) drawn across: a mean pulled away from the
+    median by a few cycles is a few spikes, not the impacts. ``reference``: the run drawn in black."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    cmap = plt.get_cmap("tab10")
+    for k, run in enumerate(dict.fromkeys(table["run"])):
+        t = table[table["run"] == run]
+        solver = str(t["solver"].iloc[0])
+        style = dict(color="k", lw=2.0, ls="-") if run == reference else dict(color=cmap(k % 10), lw=1.2, **_style(solver))
+        pk = t["peak_pa"].to_numpy(float)
+        ax.plot(t["cycle_start_s"].to_numpy(float), pk, marker="o", ms=4, color=style["color"], lw=style["lw"],
+                ls=style["ls"], label=f"{run} ({solver}, {1e3 * float(t['resolution_m'].iloc[0]):.1f} mm): "
+                                      f"mean {np.mean(pk):.0f}, median {np.median(pk):.0f} Pa")
+        ax.axhline(np.mean(pk), color=style["color"], lw=0.8, ls="--")
+        ax.axhline(np.median(pk), color=style["color"], lw=0.8, ls=":")
+    ax.set_xlabel("cycle start (s)")
+    ax.set_ylabel(f"peak pressure per cycle at {table['probe'].iloc[0]} (Pa)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
 
 

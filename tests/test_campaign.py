@@ -181,6 +181,43 @@ def test_column_table_reads_each_run_against_its_own_column(tmp_path):
                                                                       1.0, 3.0, 1 / F)
 
 
+def test_peaks_cli_gives_the_cycle_peaks_behind_the_mean_peak(tmp_path, capsys):
+    """``python -m sloshing peaks``: one row per run and cycle (compare's cycles), whose mean is compare's mean peak;
+    one spike in one cycle moves the mean by (spike - peak) / 9 and leaves the median; a window shorter than a
+    period or a missing gauge is a one-line error (exit 2) that writes nothing."""
+    from sloshing import cli
+
+    ref = _write(tmp_path / "ref.nc", 100.0)
+    s = scene.load(SCENE)
+    t = np.arange(0, 12.0 + 5e-4, 1e-3)
+    base = 100.0 * np.sin(2 * np.pi * F * t)
+    base[np.argmin(np.abs(t - 5.1))] = 1000.0                  # one sample of 1 kPa inside the window's cycles
+    ds = probes.make_dataset(t, np.stack([base, 0.5 * base, 0.1 * base], axis=1), s, solver="sph", solver_version="0",
+                             dim=2, phases=1, resolution_m=0.004, n_elements=2250, n_steps=100, wall_time_s=1.0,
+                             device="cpu")
+    spiky = str(tmp_path / "spiky.nc")
+    probes.write(ds, spiky)
+    out = tmp_path / "k.png"
+    assert cli.main(["peaks", ref, spiky, "--window", "2", "11", "--out", str(out)]) == 0
+    assert out.exists()
+    tab = pd.read_csv(tmp_path / "k.csv")
+    assert list(tab.groupby("run", sort=False).size()) == [9, 9]
+    spk = tab[tab.run == "spiky"]["peak_pa"]
+    assert spk.median() == pytest.approx(100.0, rel=1e-3)            # a 1 kHz-sampled sine's peak to 1e-3
+    assert spk.mean() == pytest.approx(100.0 + 900.0 / 9, rel=1e-3)
+    comp = {"name": "k", "reference": "ref", "candidates": ["spiky"], "window_s": [2.0, 11.0]}
+    runs = {"ref": {"scene": SCENE, "solver": "openfoam"}, "spiky": {"scene": SCENE, "solver": "sph"}}
+    m = campaign.compare(comp, runs, [ref, spiky])
+    assert m[(m.run == "spiky") & (m.probe == "P1")].mean_peak_pa.iloc[0] == pytest.approx(spk.mean(), rel=1e-9)
+    assert "spiky: 9 cycles" in capsys.readouterr().out
+    for argv, msg in ((["--window", "2", "2.5"], "no whole excitation period"),
+                      (["--window", "2", "11", "--probe", "P9"], "no gauge P9")):
+        with pytest.raises(SystemExit) as e:
+            cli.main(["peaks", ref, spiky, *argv, "--out", str(tmp_path / "bad.png")])
+        assert e.value.code == 2 and msg in capsys.readouterr().err
+    assert not (tmp_path / "bad.png").exists() and not (tmp_path / "bad.csv").exists()
+
+
 def test_column_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, capsys):
     """``python -m sloshing column``: the reference first; a candidate without wave probes is named and left out;
     a reference without them, a non-PNG figure name or a wrong number of names is a one-line error (exit 2) that
