@@ -527,9 +527,9 @@ def cycle_peaks(table: pd.DataFrame, path: str | Path, reference: str | None = N
         solver = str(t["solver"].iloc[0])
         style = dict(color="k", lw=2.0, ls="-") if run == reference else dict(color=cmap(k % 10), lw=1.2, **_style(solver))
         pk = t["peak_pa"].to_numpy(float)
-        ax.plot(t["cycle_start_s"].to_numpy(float), pk, marker="o", ms=4, color=style["color"], lw=style["lw"],
-                ls=style["ls"], label=f"{run} ({solver}, {1e3 * float(t['resolution_m'].iloc[0]):.1f} mm): "
-                                      f"mean {np.mean(pk):.0f}, median {np.median(pk):.0f} Pa")
+        ax.plot(t["cycle_start_s"].to_numpy(float), pk, marker="o", ms=4, **style,
+                label=f"{run} ({solver}, {1e3 * float(t['resolution_m'].iloc[0]):.1f} mm): "
+                      f"mean {np.mean(pk):.0f}, median {np.median(pk):.0f} Pa")
         ax.axhline(np.mean(pk), color=style["color"], lw=0.8, ls="--")
         ax.axhline(np.median(pk), color=style["color"], lw=0.8, ls=":")
     ax.set_xlabel("cycle start (s)")
