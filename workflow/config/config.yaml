@@ -260,6 +260,10 @@ campaigns:
       # flow fix together, at both dp
       sph-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
       sph-dp0.8mm-mdbc-floor-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      # the ripple on every impact of the last two (docs/results/interior): a viscosity between accurate's and the
+      # paper's (alpha 0.03), and accurate's with twice the sound speed (coefsound 40: is the ripple acoustic?)
+      sph-dp0.8mm-mdbc-floor-a0.03: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.03, density_diffusion: fourtakas}}
+      sph-dp0.8mm-mdbc-floor-cs40: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 40, visc_alpha: 0.01, density_diffusion: fourtakas}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -267,7 +271,8 @@ campaigns:
       # (gap-fine's run of the same settings reached 18 s with 38), so its file does not cover the window
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc-floor, sph-mdbc-floor-accurate, sph-dp0.8mm,
-                      sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor, sph-dp0.8mm-mdbc-floor-accurate]}
+                      sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor, sph-dp0.8mm-mdbc-floor-accurate,
+                      sph-dp0.8mm-mdbc-floor-a0.03, sph-dp0.8mm-mdbc-floor-cs40]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
@@ -284,6 +289,7 @@ campaigns:
       gpu-interior-mdbc-1.6mm: [sph-mdbc-floor]
       gpu-interior-mdbc-accurate: [sph-mdbc-floor-accurate, sph-dp0.8mm-mdbc-floor-accurate]
       gpu-interior-mdbc-0.8mm: [sph-dp0.8mm-mdbc-floor]
+      gpu-interior-mdbc-ripple: [sph-dp0.8mm-mdbc-floor-a0.03, sph-dp0.8mm-mdbc-floor-cs40]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
