@@ -75,11 +75,13 @@ paper_run() {
   local budget=$(( $1 - (SECONDS - t0) - 45 ))
   local setup=""   # the solver's CUDA defaults unless a compare call on this machine picked a faster set-up
   [ -f /tmp/best_lanes_2d ] && setup="--lanes $(cat /tmp/best_lanes_2d) --lane-sums $(cat /tmp/best_sums_2d 2>/dev/null || echo scratch)"
-  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda $setup \
-      --wall-budget $budget --checkpoint /tmp/paper_ckpt.npz --out $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc 2>&1 \
-      | f | tee $OUT/paper.log | tail -30
+  # PAPER_ARGS: more paper_run.py options (e.g. "--set integrator=verlet"), PAPER_TAG: a suffix for its files
+  local nc=$OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm${PAPER_TAG:-}.nc
+  timeout $(( budget + 40 )) python3 benchmarks/paper_run.py --device cuda $setup ${PAPER_ARGS:-} \
+      --wall-budget $budget --checkpoint /tmp/paper_ckpt${PAPER_TAG:-}.npz --out $nc 2>&1 \
+      | f | tee $OUT/paper${PAPER_TAG:-}.log | tail -30
   # an unfinished run brings its restart file home (carry it as .gpu/paper_ckpt.npz)
-  [ -f $OUT/p25-sway-1.08hz-6.52mm_2d_dp0.8mm.nc ] || { [ -f /tmp/paper_ckpt.npz ] && cp /tmp/paper_ckpt.npz $OUT/; }
+  [ -f $nc ] || { [ -f /tmp/paper_ckpt${PAPER_TAG:-}.npz ] && cp /tmp/paper_ckpt${PAPER_TAG:-}.npz $OUT/; }
 }
 case $phase in
 mini)      # the least useful session: CUDA vs CPU answers, 2D lane widths at the paper resolution

@@ -59,6 +59,12 @@ class Numerics:
 
     cfl: float = 0.2
     """CFL number of eqs. 18-20 (Table 6; paper: 0.1 <= CFL <= 0.3) [-]"""
+    integrator: Literal["symplectic", "verlet"] = "symplectic"
+    """time integration: 'symplectic' (the paper's predictor-corrector, eqs. 14-17: two interaction passes per step)
+    or 'verlet' (DualSPHysics' Verlet, Crespo et al. 2015 doi:10.1016/j.cpc.2014.10.004: one pass per step;
+    sph/integrator.py)"""
+    verlet_steps: int = 40
+    """verlet: an Euler step every this many steps, the first included (DualSPHysics VerletSteps, default 40) [steps]"""
     dt_collapse: float = 1e-3
     """stop when dt < dt_collapse CFL h / c0 [-]"""
     rho_band: float = 0.2
@@ -285,6 +291,12 @@ class RunConfig:
             raise ValueError(f"end_time must be a finite number >= 0, got {co.end_time}")
         if not (0 < nu.cfl <= 1):
             raise ValueError(f"cfl must be in (0, 1], got {nu.cfl}")
+        if nu.integrator not in ("symplectic", "verlet"):
+            raise ValueError(f"integrator must be 'symplectic' or 'verlet', got {nu.integrator!r}")
+        if int(nu.verlet_steps) != nu.verlet_steps or nu.verlet_steps < 1:
+            raise ValueError(f"verlet_steps must be an integer >= 1, got {nu.verlet_steps}")
+        if nu.integrator == "verlet" and ph.mdbc_corrector:
+            raise ValueError("mdbc_corrector refits at the symplectic half step: the verlet integrator has none")
         if not (0 < nu.dt_collapse < 1):
             raise ValueError(f"dt_collapse must be in (0, 1), got {nu.dt_collapse}")
         if not (0 < nu.rho_band < 1):

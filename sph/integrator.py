@@ -6,6 +6,14 @@ t (float64, so that 35 s / 6 us steps do not lose precision) and the step counte
   predictor:  r^{n+1/2} = r^n + dt/2 v^n,   v^{n+1/2} = v^n + dt/2 F^n,   rho^{n+1/2} = rho^n + dt/2 D^n
   corrector:  v^{n+1} = v^n + dt F^{n+1/2},  r^{n+1} = r^n + dt/2 (v^n + v^{n+1})  (= eq. 17),
               rho^{n+1} = rho^n + dt D^{n+1/2}
+Verlet (Numerics.integrator = "verlet"; Verlet 1967, as DualSPHysics has it: Crespo et al. 2015, Comput. Phys.
+Commun. 187:204-216, doi:10.1016/j.cpc.2014.10.004, Sec. 2.3), one interaction pass per step instead of two:
+
+  r^{n+1} = r^n + dt v^n + dt^2/2 F^n,   v^{n+1} = v^{n-1} + 2 dt F^n,   rho^{n+1} = rho^{n-1} + 2 dt D^n
+  and every Numerics.verlet_steps-th step (the first included) the Euler step v^{n+1} = v^n + dt F^n,
+  rho^{n+1} = rho^n + dt D^n, which keeps the two leapfrog sequences (odd and even steps) from decoupling;
+  P.vel_n / P.rho_n hold the n-1 state. dt is finalised by a one-thread kernel (verlet_dt) before the move.
+
 Boundary particles: positions/velocities from the rigid tank motion at t^{n+1/2} and t^{n+1};
 DBC: density as above but clamped to >= rho0 (DualSPHysics DBC, prevents fluid sticking to walls);
 mDBC: density set by the ghost-node fit at the start of the step and held (boundary.py).
@@ -48,30 +56,18 @@ def step_dt(prm: Params, dt_min: float, t: wp.float64, err0: int, stale_list: in
 
 
 @wp.func
-def store(P: Particles, i: int, p: wp.vec3, v: wp.vec3, r: float, prs: float):
-    """Write a particle's state and its packed neighbour records."""
-    P.pos[i] = p
-    P.vel[i] = v
-    P.rho[i] = r
-    P.prs[i] = prs
-    P.pr[i] = pack_pr(p, r)
-    P.vp[i] = pack_vp(v, prs)
-
-
-@wp.kernel
-def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Particles, R: Rates, C: Clock,
-              check_skin: int):
-    """Half step (module doc). Also finalises dt (every thread evaluates step_dt; thread 0 stores it and
-    records a collapsed dt, or, with check_skin in fixed-interval rebuild mode, a particle that moved past
-    Params.disp_rebuild before its scheduled rebuild: ERR_SKIN_OVERRUN while no particle has moved half the skin,
-    so that no pair can be missing yet and the host may rebuild and go on (Numerics.skin_overrun), else ERR_SKIN)."""
-    i = wp.tid()
+def this_step_dt(prm: Params, P: Particles, C: Clock, check_skin: int, record: bool) -> float:
+    """The step's dt from the reduced bound (step_dt); with ``record`` (one thread) it is stored in C.dt[0], and
+    a collapsed dt or, with check_skin in fixed-interval rebuild mode, a particle that moved past
+    Params.disp_rebuild before its scheduled rebuild is recorded: ERR_SKIN_OVERRUN while no particle has moved half
+    the skin, so that no pair can be missing yet and the host may rebuild and go on (Numerics.skin_overrun), else
+    ERR_SKIN."""
     stale = int(0)
     if check_skin != 0 and C.rebuild_flag[0] != 0:
         stale = 1
     t0 = C.time[0]
     d = step_dt(prm, C.dt_min[0], t0, C.err[0], stale)
-    if i == 0:
+    if record:
         C.dt[0] = d
         dc = prm.cfl * C.dt_min[0]
         if stale != 0 and C.err[0] == 0 and t0 < prm.end_time:
@@ -87,6 +83,27 @@ def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Partic
                 raise_error(C, code, -1, wp.vec3(0.0, 0.0, 0.0))
         elif d == 0.0 and C.err[0] == 0 and t0 < prm.end_time:
             raise_error(C, ERR_DT, -1, wp.vec3(dc, 0.0, 0.0))
+    return d
+
+
+@wp.func
+def store(P: Particles, i: int, p: wp.vec3, v: wp.vec3, r: float, prs: float):
+    """Write a particle's state and its packed neighbour records."""
+    P.pos[i] = p
+    P.vel[i] = v
+    P.rho[i] = r
+    P.prs[i] = prs
+    P.pr[i] = pack_pr(p, r)
+    P.vp[i] = pack_vp(v, prs)
+
+
+@wp.kernel
+def predictor(prm: Params, mats: wp.array(dtype=Material), mo: Motion, P: Particles, R: Rates, C: Clock,
+              check_skin: int):
+    """Half step (module doc). Also finalises dt (this_step_dt: every thread evaluates it, thread 0 records it)."""
+    i = wp.tid()
+    t0 = C.time[0]
+    d = this_step_dt(prm, P, C, check_skin, i == 0)
     if d == 0.0:
         return
     hd = 0.5 * d
@@ -173,21 +190,8 @@ def correct(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.
         p = P.pos_n[i] + (v0 + v1) * (0.5 * d)
         if prm.shift_a > 0.0:
             p = p - R.shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
-        stray = int(0)
-        if not (wp.isfinite(p) and wp.isfinite(v1) and wp.isfinite(r)):
-            raise_error(C, ERR_NAN, i, p)
-        elif density_out_of_band(prm, r, mat, P.mat[i]) != 0:
-            stray = ERR_DENSITY
-        elif outside_tank(prm, planes, rigid_inv(p, q, mo.axis_z)) != 0:
-            stray = ERR_LEFT_TANK
-        if stray != 0:
-            if prm.stray_mode == 0:
-                raise_error(C, stray, i, p)
-            else:
-                set_aside(prm, C, i, p, stray)
-                P.kind[i] = KIND_ASIDE
-                store(P, i, PARK, wp.vec3(0.0), P.rho_n[i], tait_pressure(P.rho_n[i], mat))
-                return
+        if stray_check(prm, mat, mo, planes, P, C, i, p, v1, r, q) != 0:
+            return
     elif P.kind[i] == KIND_ASIDE:
         return
     else:
@@ -199,6 +203,36 @@ def correct(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.
         else:
             r = P.rho_n[i]        # mDBC: the fitted density holds through the step (refit at the next step)
     store(P, i, p, v1, r, tait_pressure(r, mat))
+    flag_displacement(prm, L, C, i, p)
+
+
+@wp.func
+def stray_check(prm: Params, mat: Material, mo: Motion, planes: wp.array(dtype=wp.vec3), P: Particles, C: Clock,
+                i: int, p: wp.vec3, v1: wp.vec3, r: float, q: wp.vec3) -> int:
+    """The blow-up checks of a fluid particle's new state (module doc): a non-finite value is an error; a density
+    out of band or a point outside the tank is a stray, an error or (stray_mode 1) set aside and parked with its
+    start-of-step density P.rho_n (returns 1: the caller stores nothing more)."""
+    stray = int(0)
+    if not (wp.isfinite(p) and wp.isfinite(v1) and wp.isfinite(r)):
+        raise_error(C, ERR_NAN, i, p)
+    elif density_out_of_band(prm, r, mat, P.mat[i]) != 0:
+        stray = ERR_DENSITY
+    elif outside_tank(prm, planes, rigid_inv(p, q, mo.axis_z)) != 0:
+        stray = ERR_LEFT_TANK
+    if stray != 0:
+        if prm.stray_mode == 0:
+            raise_error(C, stray, i, p)
+        else:
+            set_aside(prm, C, i, p, stray)
+            P.kind[i] = KIND_ASIDE
+            store(P, i, PARK, wp.vec3(0.0), P.rho_n[i], tait_pressure(P.rho_n[i], mat))
+            return 1
+    return 0
+
+
+@wp.func
+def flag_displacement(prm: Params, L: Lists, C: Clock, i: int, p: wp.vec3):
+    """Flag a list rebuild once particle i moved more than Params.disp_rebuild since the last build."""
     dx = p - L.pos_build[i]
     d2 = wp.dot(dx, dx)
     if d2 > prm.disp_rebuild * prm.disp_rebuild:
@@ -213,6 +247,62 @@ def corrector(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: w
               P: Particles, R: Rates, L: Lists, C: Clock):
     """The full step of every particle (correct)."""
     correct(prm, mats, mo, planes, P, R, L, C, wp.tid())
+
+
+@wp.kernel
+def verlet_dt(prm: Params, P: Particles, C: Clock, check_skin: int):
+    """Verlet: the step's dt into C.dt[0] (this_step_dt), one thread; it is dt_min's only reader, so it also opens
+    the next step's reduction."""
+    this_step_dt(prm, P, C, check_skin, True)
+    C.dt_min[0] = 1.0e30
+
+
+@wp.kernel
+def verlet(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.array(dtype=wp.vec3),
+           P: Particles, R: Rates, L: Lists, C: Clock, euler_every: int):
+    """One Verlet step of every particle (module doc), with the corrector's blow-up checks and rebuild flag. Walls:
+    the rigid motion at t + dt; DBC density as the fluid's, floored at rho0; mDBC: the fitted density held."""
+    i = wp.tid()
+    d = C.dt[0]
+    if d == 0.0:
+        return
+    euler = C.step[0] % euler_every == 0
+    mat = mats[P.mat[i]]
+    r0 = P.rho[i]
+    r = P.rho_n[i] + R.drho[i] * (2.0 * d)
+    if euler:
+        r = r0 + R.drho[i] * d
+    P.rho_n[i] = r0
+    t1 = C.time[0] + wp.float64(d)
+    q = motion_sample_q(mo, t1)
+    p = wp.vec3(0.0)
+    v1 = wp.vec3(0.0)
+    if P.kind[i] == 0:
+        p0 = P.pos[i]
+        v0 = P.vel[i]
+        a = R.acc[i]
+        v1 = P.vel_n[i] + a * (2.0 * d)
+        if euler:
+            v1 = v0 + a * d
+        P.pos_n[i] = p0
+        P.vel_n[i] = v0
+        p = p0 + v0 * d + a * (0.5 * d * d)
+        if prm.shift_a > 0.0:
+            p = p - R.shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
+        if stray_check(prm, mat, mo, planes, P, C, i, p, v1, r, q) != 0:
+            return
+    elif P.kind[i] == KIND_ASIDE:
+        return
+    else:
+        dq = motion_sample_dq(mo, t1)
+        p = rigid_pos(P.ref[i], q, mo.axis_z)
+        v1 = rigid_vel(P.ref[i], q, dq, mo.axis_z)
+        if prm.mdbc == 0:
+            r = wp.max(r, mat.rho0)
+        else:
+            r = r0
+    store(P, i, p, v1, r, tait_pressure(r, mat))
+    flag_displacement(prm, L, C, i, p)
 
 
 @wp.kernel

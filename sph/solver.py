@@ -495,7 +495,7 @@ class Solver:
         """The scheme's interaction pass: rates (and, with want_dt, the dt reduction) for every particle; with
         ``correct`` (the second pass, fused_corrector only) the lanes' combine also does the corrector."""
         st, m, k = self.state, self.model, self._kernels
-        want_shift = 1 if (self.cfg.physics.shifting and not want_dt) else 0
+        want_shift = 1 if (self.cfg.physics.shifting and (not want_dt or self.verlet)) else 0
         base = [m.params, m.materials, st.particles]
         if self.lanes > 1 and self.cfg.tuning.lane_sums == "scratch":
             L = self.lanes
@@ -531,6 +531,19 @@ class Solver:
         st, m = self.state, self.model
         wp.launch(_int.corrector, self.n, inputs=[m.params, m.materials, m.motion, m.planes, st.particles, st.rates,
                                                   st.lists, st.clock], device=self.device)
+
+    @property
+    def verlet(self) -> bool:
+        """One interaction pass per step (Numerics.integrator = 'verlet', sph/integrator.py)."""
+        return self.cfg.numerics.integrator == "verlet"
+
+    def verlet_step(self, check_skin: bool):
+        """Verlet: the step's dt (one thread), then every particle's move."""
+        st, m = self.state, self.model
+        wp.launch(_int.verlet_dt, 1, inputs=[m.params, st.particles, st.clock, int(check_skin)], device=self.device)
+        wp.launch(_int.verlet, self.n, inputs=[m.params, m.materials, m.motion, m.planes, st.particles, st.rates,
+                                               st.lists, st.clock, int(self.cfg.numerics.verlet_steps)],
+                  device=self.device)
 
     def advance_time(self):
         wp.launch(_int.advance_time, 1, inputs=[self.state.clock], device=self.device)
@@ -574,7 +587,10 @@ class Solver:
         }
         if self.cfg.physics.boundary == "mdbc":
             out["mdbc boundary density"] = lambda: self.boundary_density(0.0)
-        if self.fused_corrector:
+        if self.verlet:
+            del out["interact (no dt bound)"], out["predictor (+ dt)"]
+            out["verlet (dt + move)"] = lambda: self.verlet_step(False)
+        elif self.fused_corrector:
             out["second pass + corrector (fused)"] = lambda: self.interact(0, correct=True)
         else:
             out["corrector"] = self.corrector
@@ -616,6 +632,10 @@ class Solver:
             check_skin = True     # a particle beyond the skin before the scheduled rebuild is an error
         self.boundary_density(0.0)
         self.interact(1)
+        if self.verlet:
+            self.verlet_step(check_skin)
+            self.sample_gauges()
+            return
         self.predictor(check_skin)
         if self.cfg.physics.mdbc_corrector:
             self.boundary_density(0.5)

@@ -19,15 +19,16 @@ def _solver(**kw):
     return sph.Solver(case, sph.RunConfig.flat(**opts))
 
 
-@pytest.mark.parametrize("sort_every", [0, 25])
-def test_resume_repeats_uninterrupted_run_bit_for_bit(tmp_path, sort_every):
-    full = _solver(sort_every=sort_every)
+@pytest.mark.parametrize("sort_every,integrator", [(0, "symplectic"), (25, "symplectic"), (25, "verlet")])
+def test_resume_repeats_uninterrupted_run_bit_for_bit(tmp_path, sort_every, integrator):
+    # verlet: the n-1 state (vel_n, rho_n) and the Euler schedule (the step count) travel in the file too
+    full = _solver(sort_every=sort_every, integrator=integrator)
     full.advance_to(0.0095)
-    first = _solver(sort_every=sort_every)
+    first = _solver(sort_every=sort_every, integrator=integrator)
     first.advance_to(0.004)
     ck = str(tmp_path / "ck.npz")
     first.save_checkpoint(ck)
-    second = _solver(sort_every=sort_every)
+    second = _solver(sort_every=sort_every, integrator=integrator)
     second.load_checkpoint(ck)
     assert second.steps_done() == first.steps_done() > 0
     second.advance_to(0.0095)
@@ -43,6 +44,7 @@ def test_resume_repeats_uninterrupted_run_bit_for_bit(tmp_path, sort_every):
     (dict(boundary_layers=6), "config.boundary_layers"),   # more wall particles: another particle set
     (dict(visc_alpha=0.03), "config.visc_alpha"),
     (dict(lanes=3), "config.lanes"),                 # another summation order: not the same run bit for bit
+    (dict(integrator="verlet"), "config.integrator"),
 ])
 def test_checkpoint_of_another_config_is_refused(tmp_path, change, field):
     s = _solver()
