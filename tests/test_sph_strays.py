@@ -58,3 +58,31 @@ def test_many_strays_are_a_blow_up():
     assert s.set_aside_count() > max(1, int(1e-3 * s.n_fluid))     # all in one step here: counted, then stopped
     # the time spent counts after a blow-up too (it stayed 0, and the summary's rate read ~1e16 particle-steps/s)
     assert s.wall_time > 0.0
+
+
+def test_a_set_aside_particle_does_not_bound_the_time_step():
+    # a stray leaves its band near 1.2 rho0 and is parked with its last density: its local sound speed
+    # c0 (rho/rho0)^3 = 1.6 c0 must not hold dt at CFL h / c for the rest of the run (a Verlet paper run on one
+    # H200, 2026-12-25: dt fell from 6.3 to 3.8 us after its first stray and stayed there; docs: README performance)
+    import numpy as np
+    import sph
+
+    def solver():
+        a = 0.05
+        case = sph.box_case("dam", width=4 * a, height=2 * a, fluid_width=a, fluid_height=a)
+        return sph.Solver(case, sph.RunConfig.flat(dim=2, dp=a / 10, coefsound=20.0, device="cpu", progress=False,
+                                                   sort_every=0))
+
+    free, parked = solver(), solver()
+    st = parked.state
+    kind, rho, pos = st.kind.numpy(), st.rho.numpy(), st.pos.numpy()
+    k = int(np.flatnonzero(kind == 0)[0])
+    kind[k], rho[k], pos[k] = 2, 1.19 * 1000.0, (1.0e3, 1.0e3, 1.0e3)
+    st.kind.assign(kind), st.rho.assign(rho), st.pos.assign(pos)
+    parked.refresh_packed()
+    parked.rebuild_lists()
+    for s in (free, parked):
+        s.run_steps(1)
+    dt_free, dt_parked = (float(s.state.clock.dt.numpy()[0]) for s in (free, parked))
+    # at rest dt = CFL h / c_max of the particles in the run; the parked one would make it 1.19^-3 = 0.59 x that
+    assert dt_parked == pytest.approx(dt_free, rel=1e-3), (dt_parked, dt_free)
