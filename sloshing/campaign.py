@@ -270,6 +270,41 @@ def cycle_peak_table(datasets: dict[str, xr.Dataset], t_start: float, t_end: flo
     return pd.DataFrame(rows, columns=CYCLE_PEAK_COLUMNS)
 
 
+SPECTRUM_COLUMNS = ["run", "solver", "resolution_m", "sound_speed_m_s", "probe", "t_start_s", "t_end_s", "band_lo_hz",
+                    "band_hi_hz", "peak_frequency_hz", "peak_amplitude_pa", "band_rms_pa"]
+
+
+def spectrum_table(datasets: dict[str, xr.Dataset], t_start: float, t_end: float, band: tuple[float, float],
+                   probe: str = "P1") -> tuple[pd.DataFrame, dict]:
+    """The high-frequency content of gauge ``probe`` per run (name -> probe dataset) over ``[t_start, t_end]``: the
+    largest peak of its amplitude spectrum (``sloshing.metrics.amplitude_spectrum``) between ``band`` = (lo, hi) Hz,
+    and the RMS of the signal in that band (``metrics.band_rms``) [Pa], beside the run's sound speed (SPH's c0,
+    probe attribute ``sound_speed_m_s``; NaN for interFoam): a ripple whose frequency follows c0 is acoustic. Also
+    each run's whole spectrum (name -> (frequency Hz, amplitude Pa)) for the figure. A run without the gauge, or a
+    window it does not cover, is refused in one line."""
+    lo, hi = float(band[0]), float(band[1])
+    if not (0 <= lo < hi):
+        raise ValueError(f"band must be 0 <= lo < hi Hz, got {band}")
+    rows, spectra = [], {}
+    for name, ds in datasets.items():
+        if probe not in ds["probe"].values:
+            raise ValueError(f"{name}: no gauge {probe} (gauges: {', '.join(map(str, ds['probe'].values))})")
+        metrics.data_window({name: ds["time"].values}, t_start, t_end)
+        x = ds["pressure"].sel(probe=probe)
+        f, a = metrics.amplitude_spectrum(x, t_start, t_end)
+        k = (f >= lo) & (f <= hi)
+        if not k.any():
+            raise ValueError(f"{name}: no spectral line in [{lo:g}, {hi:g}] Hz (Nyquist {f[-1]:g} Hz)")
+        j = int(np.argmax(np.where(k, a, -1.0)))
+        spectra[name] = (f, a)
+        rows.append({"run": name, "solver": ds.attrs["solver"], "resolution_m": float(ds.attrs["resolution_m"]),
+                     "sound_speed_m_s": float(ds.attrs.get("sound_speed_m_s", np.nan)), "probe": probe,
+                     "t_start_s": float(t_start), "t_end_s": float(t_end), "band_lo_hz": lo, "band_hi_hz": hi,
+                     "peak_frequency_hz": float(f[j]), "peak_amplitude_pa": float(a[j]),
+                     "band_rms_pa": metrics.band_rms(x, t_start, t_end, lo, hi)})
+    return pd.DataFrame(rows, columns=SPECTRUM_COLUMNS), spectra
+
+
 WALL_PROFILE_COLUMNS = ["comparison", "run", "solver", "resolution_m", "probe", "distance_m", "mean_pa", "mean_peak_pa",
                         "lag_s", "column_pressure_vs_reference", "wet_fraction", "dry"]
 

@@ -15,6 +15,8 @@
 its wall where each solver samples
 ``python -m sloshing peaks <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--table t.csv] [--names ...]
 [--probe P1]``  each cycle's peak behind the mean peak, run by run, with its mean and median
+``python -m sloshing spectrum <reference.nc> <candidate.nc> [...] --window S E --out fig.png [--band LO HI]
+[--table t.csv] [--names ...] [--probe P1]``  amplitude spectra of a gauge, each run's peak in the band beside its c0
 """
 
 from __future__ import annotations
@@ -252,6 +254,25 @@ def peaks_figure(files: list[str], names: list[str] | None, window: tuple[float,
     print(f"wrote {out} and {table_out}")
 
 
+def spectrum_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str,
+                    band: tuple[float, float], out: str, table_out: str | None) -> None:
+    """``python -m sloshing spectrum``: sloshing.campaign.spectrum_table of probe files (the first is the reference)
+    over ``window`` (s) at ``probe``, the table (CSV, default <out> with .csv) and sloshing.plots.spectra's figure,
+    each written whole or not at all; prints each run's peak in ``band`` (Hz) and the band's RMS."""
+    from sloshing import campaign, outputs, plots, probes
+
+    names, table_out = _figure_inputs(files, names, out, table_out)
+    dss = [probes.open(f) for f in files]
+    t, spec = campaign.spectrum_table(dict(zip(names, dss)), float(window[0]), float(window[1]), tuple(band), probe)
+    with outputs.replacing(table_out) as tmp:
+        t.to_csv(tmp, index=False)
+    plots.spectra(spec, t, out, reference=names[0])
+    for r in t.itertuples():
+        print(f"{r.run}: c0 {r.sound_speed_m_s:.2f} m/s, peak in {r.band_lo_hz:g}-{r.band_hi_hz:g} Hz at "
+              f"{r.peak_frequency_hz:.1f} Hz ({r.peak_amplitude_pa:.2f} Pa), band RMS {r.band_rms_pa:.2f} Pa")
+    print(f"wrote {out} and {table_out}")
+
+
 def column_figure(files: list[str], names: list[str] | None, window: tuple[float, float], probe: str, out: str,
                   table_out: str | None) -> None:
     """``python -m sloshing column``: sloshing.campaign.column_table of probe files (the first is the reference) over
@@ -395,6 +416,11 @@ def main(argv: list[str] | None = None) -> int:
     run_figure_parser("peaks", "each cycle's peak pressure behind the mean peak (the paper's cycles), run by run, with "
                       "its mean and median (the first file is the reference)", "probe files: the reference first",
                       "the gauge (default P1)")
+    q = run_figure_parser("spectrum", "amplitude spectra of a gauge and each run's largest peak in a frequency band "
+                          "beside its sound speed (is a ripple acoustic?; the first file is the reference)",
+                          "probe files: the reference first", "the gauge (default P1)")
+    q.add_argument("--band", type=float, nargs=2, default=(20.0, 400.0), metavar=("LO", "HI"),
+                   help="frequency band of the peak and the RMS (Hz; default 20 400)")
     w.add_argument("--allow-partial", action="store_true", help="take runs that stopped early (complete = 0) over a "
                                                                 "window they still cover")
     b = sub.add_parser("stability", help="the stability table of any runs, from the status records beside their "
@@ -443,6 +469,9 @@ def main(argv: list[str] | None = None) -> int:
             viscosity_figure(args.table, args.out)
         elif args.cmd == "column":
             column_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
+        elif args.cmd == "spectrum":
+            spectrum_figure(args.files, args.names, tuple(args.window), args.probe, tuple(args.band), args.out,
+                            args.table)
         elif args.cmd == "peaks":
             peaks_figure(args.files, args.names, tuple(args.window), args.probe, args.out, args.table)
         elif args.cmd == "wall":

@@ -1044,3 +1044,49 @@ def summary(candidate_ds, reference_ds, period, t_start, t_end, n_cycles=9, *,
     df.attrs.update(units="Pa", reference=PAPER, period_s=float(period), t_start_s=t_start,
                     t_end_s=t_end, n_cycles=int(n_cycles))
     return df
+
+
+def amplitude_spectrum(x: xr.DataArray, t_start, t_end, *, dim="time") -> tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum of ``x`` over ``[t_start, t_end]``: (frequency [Hz], amplitude [units of x]).
+
+    The samples in the window lose their mean and are Hann-windowed; amplitude = 2 |X_k| / sum(w), so that a sine on
+    a bin reads its own amplitude (Harris 1978, Proc. IEEE 66:51, doi:10.1109/PROC.1978.10837). Samples not uniform
+    in time (interFoam writes at its own time steps) are first interpolated linearly onto a uniform grid of as many
+    points over the same span, as :func:`dominant_frequency` does (a low-pass near the Nyquist frequency). NaN
+    samples are refused.
+    """
+    ts, y = _uniform_window(x, t_start, t_end, dim, "amplitude_spectrum")
+    w = np.hanning(len(y))
+    amp = 2.0 * np.abs(np.fft.rfft((y - y.mean()) * w)) / w.sum()
+    return np.fft.rfftfreq(len(y), ts[1] - ts[0]), amp
+
+
+def _uniform_window(x: xr.DataArray, t_start, t_end, dim, who: str) -> tuple[np.ndarray, np.ndarray]:
+    """(t, y) of one series over [t_start, t_end] on a uniform grid (linear interpolation where it is not)."""
+    t = _time_of(x, dim)
+    sel = (t >= t_start) & (t <= t_end)
+    y = np.asarray(x.transpose(dim, ...).values, dtype=float)[sel]
+    ts = t[sel]
+    if y.ndim != 1 or len(y) < 8:
+        raise ValueError(f"{who}: need one series of >= 8 samples in [{t_start}, {t_end}] s")
+    if not np.all(np.isfinite(y)):
+        raise ValueError(f"{who}: NaN in the window")
+    dt = np.diff(ts)
+    if np.ptp(dt) > 1e-6 * np.median(dt):
+        grid = np.linspace(ts[0], ts[-1], len(ts))
+        return grid, np.interp(grid, ts, y)
+    return ts, y
+
+
+def band_rms(x: xr.DataArray, t_start, t_end, f_lo, f_hi, *, dim="time") -> float:
+    """RMS of the part of ``x`` between ``f_lo`` and ``f_hi`` Hz over ``[t_start, t_end]`` (units of x), from the
+    Hann-windowed spectrum with its power correction: mean square = 2 sum_band |X_k|^2 / (N sum w^2) (Parseval; the
+    taper keeps a large slow slosh from leaking into a high band, which it does as 1/f^3 instead of 1/f). The
+    samples as in :func:`amplitude_spectrum`."""
+    ts, y = _uniform_window(x, t_start, t_end, dim, "band_rms")
+    dt = ts[1] - ts[0]
+    w = np.hanning(len(y))
+    X = np.fft.rfft((y - y.mean()) * w)
+    f = np.fft.rfftfreq(len(y), dt)
+    k = (f >= f_lo) & (f <= f_hi) & (f > 0)
+    return float(np.sqrt(2.0 * np.sum(np.abs(X[k]) ** 2) / (len(y) * np.sum(w ** 2))))

@@ -540,6 +540,29 @@ def cycle_peaks(table: pd.DataFrame, path: str | Path, reference: str | None = N
     return _save(fig, path)
 
 
+def spectra(spec: dict, table: pd.DataFrame, path: str | Path, reference: str | None = None) -> Path:
+    """Amplitude spectra of one gauge (``sloshing.campaign.spectrum_table``), one line per run on a log scale, the
+    table's band shaded and each run's largest peak in it marked. ``reference``: the run drawn in black."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    cmap = plt.get_cmap("tab10")
+    rows = table.set_index("run")
+    for k, (run, (f, a)) in enumerate(spec.items()):
+        r = rows.loc[run]
+        style = dict(color="k", lw=1.4) if run == reference else dict(color=cmap(k % 10), lw=0.9)
+        c0 = "" if np.isnan(r["sound_speed_m_s"]) else f", c0 {r['sound_speed_m_s']:.1f} m/s"
+        ax.semilogy(f[1:], np.maximum(a[1:], 1e-6), **style,
+                    label=f"{run}{c0}: peak {r['peak_frequency_hz']:.0f} Hz, band RMS {r['band_rms_pa']:.1f} Pa")
+        ax.plot([r["peak_frequency_hz"]], [max(r["peak_amplitude_pa"], 1e-6)], "v", color=style["color"], ms=6)
+    b = table.iloc[0]
+    ax.axvspan(b["band_lo_hz"], b["band_hi_hz"], color="0.9", zorder=0)
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel(f"amplitude at {b['probe']} (Pa), {b['t_start_s']:g}-{b['t_end_s']:g} s")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
 WATER_COLOUR, AIR_COLOUR = "#2b6cb0", "#e05a47"   # blue water, red air, as the paper's Fig. 11
 
 

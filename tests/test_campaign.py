@@ -332,3 +332,29 @@ def test_wall_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, capsys
             cli.main(["wall", *files, "--window", "2", "11", "--out", str(bad)])
         assert e.value.code == 2 and msg in capsys.readouterr().err
         assert not bad.exists() and not bad.with_suffix(".csv").exists()
+
+
+def test_spectrum_table_finds_a_ripple_and_its_amplitude(tmp_path):
+    # a 1.08 Hz slosh of 100 Pa with a 100 Hz ripple of 7 Pa on it in one run, none in the other: the band's peak is
+    # the ripple at its frequency and amplitude (7.5 s window: 100 Hz falls on a bin, 1/7.5 Hz apart, so the Hann
+    # amplitude reads it to round-off; a whole number of slosh periods is not needed: its leakage at 100 Hz is
+    # below 1e-3 Pa), and the band RMS is 7 / sqrt(2) (Parseval; the taper keeps the slosh out of the band)
+    s = scene.load(SCENE)
+    t = np.arange(0, 12.0 + 5e-4, 1e-3)
+    slosh = 100.0 * np.sin(2 * np.pi * F * t)
+    dss = {}
+    for name, ripple in (("plain", 0.0), ("ripple", 7.0)):
+        base = slosh + ripple * np.sin(2 * np.pi * 100.0 * t)
+        dss[name] = probes.make_dataset(t, np.stack([base, 0.5 * base, 0.1 * base], axis=1), s, solver="sph",
+                                        solver_version="0", dim=2, phases=1, resolution_m=0.004, n_elements=10,
+                                        n_steps=10, wall_time_s=1.0, device="cpu", sound_speed_m_s=14.4)
+    table, spec = campaign.spectrum_table(dss, 3.0, 10.4995, (20.0, 400.0))     # 7,500 samples
+    r = table.set_index("run")
+    assert r.loc["ripple", "peak_frequency_hz"] == pytest.approx(100.0, abs=1e-6)
+    assert r.loc["ripple", "peak_amplitude_pa"] == pytest.approx(7.0, rel=1e-3)
+    assert r.loc["ripple", "band_rms_pa"] == pytest.approx(7.0 / np.sqrt(2), rel=1e-2)
+    assert r.loc["plain", "band_rms_pa"] < 0.05
+    assert r.loc["ripple", "sound_speed_m_s"] == 14.4
+    assert plots.spectra(spec, table, tmp_path / "s.png", reference="plain").stat().st_size > 0
+    with pytest.raises(ValueError, match="no gauge"):
+        campaign.spectrum_table(dss, 3.0, 10.5, (20.0, 400.0), probe="P9")
