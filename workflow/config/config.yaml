@@ -237,7 +237,7 @@ campaigns:
       gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]
 
   interior:
-    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 and 0.8 mm (the paper's settings, preset accurate, mDBC walls with the rho0 floor, and the last two together) as GPU batches."
+    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 and 0.8 mm (the paper's settings, preset accurate, mDBC walls with the rho0 floor, and the last two together) as GPU batches; and at dp 5 mm the two two-phase models (riemann, the paper's mokos) beside one phase, all with Table 6's constants (issue #12 item 2)."
     on_divergence: record
     runs:
       of-6mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
@@ -264,6 +264,12 @@ campaigns:
       # paper's (alpha 0.03), and accurate's with twice the sound speed (coefsound 40: is the ripple acoustic?)
       sph-dp0.8mm-mdbc-floor-a0.03: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 20, visc_alpha: 0.03, density_diffusion: fourtakas}}
       sph-dp0.8mm-mdbc-floor-cs40: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {boundary: mdbc, mdbc_density_floor: rho0, stray_max_fraction: 0.01, coefsound: 40, visc_alpha: 0.01, density_diffusion: fourtakas}}
+      # what the cheap two-phase model costs against the paper's (issue #12 item 2; docs/TWO_PHASE.md Sec. 5.6) at a dp
+      # where the paper's model runs in minutes on a GPU (dt 3.9 us): both with Table 6's constants, and one phase
+      # with Table 6's h and c0 (coefh 0.95, coefsound 65), so that the air is the one difference
+      sph-5mm-t6:      {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefh: 0.95, coefsound: 65}}
+      sph-5mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
+      sph-5mm-mokos:   {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -273,6 +279,9 @@ campaigns:
          candidates: [of-6mm, of-4mm, sph-base, sph-accurate, sph-mdbc-floor, sph-mdbc-floor-accurate, sph-dp0.8mm,
                       sph-dp0.8mm-accurate, sph-dp0.8mm-mdbc-floor, sph-dp0.8mm-mdbc-floor-accurate,
                       sph-dp0.8mm-mdbc-floor-a0.03, sph-dp0.8mm-mdbc-floor-cs40]}
+      # the two-phase models against each other, one phase and the reference (dp 5 mm, Table 6's constants)
+      - {name: p25-sway-air-5mm, reference: of-3mm, window_s: [10.5, 18.0],
+         candidates: [of-6mm, of-4mm, sph-5mm-t6, sph-5mm-riemann, sph-5mm-mokos]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
@@ -290,6 +299,7 @@ campaigns:
       gpu-interior-mdbc-accurate: [sph-mdbc-floor-accurate, sph-dp0.8mm-mdbc-floor-accurate]
       gpu-interior-mdbc-0.8mm: [sph-dp0.8mm-mdbc-floor]
       gpu-interior-mdbc-ripple: [sph-dp0.8mm-mdbc-floor-a0.03, sph-dp0.8mm-mdbc-floor-cs40]
+      gpu-interior-air-5mm: [sph-5mm-t6, sph-5mm-riemann, sph-5mm-mokos]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
