@@ -268,7 +268,8 @@ def spectrum_figure(files: list[str], names: list[str] | None, window: tuple[flo
         t.to_csv(tmp, index=False)
     plots.spectra(spec, t, out, reference=names[0])
     for r in t.itertuples():
-        print(f"{r.run}: c0 {r.sound_speed_m_s:.2f} m/s, peak in {r.band_lo_hz:g}-{r.band_hi_hz:g} Hz at "
+        c0 = "c0 n/a" if r.sound_speed_m_s != r.sound_speed_m_s else f"c0 {r.sound_speed_m_s:.2f} m/s"
+        print(f"{r.run}: {c0}, peak in {r.band_lo_hz:g}-{r.band_hi_hz:g} Hz at "
               f"{r.peak_frequency_hz:.1f} Hz ({r.peak_amplitude_pa:.2f} Pa), band RMS {r.band_rms_pa:.2f} Pa")
     print(f"wrote {out} and {table_out}")
 

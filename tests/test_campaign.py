@@ -358,3 +358,36 @@ def test_spectrum_table_finds_a_ripple_and_its_amplitude(tmp_path):
     assert plots.spectra(spec, table, tmp_path / "s.png", reference="plain").stat().st_size > 0
     with pytest.raises(ValueError, match="no gauge"):
         campaign.spectrum_table(dss, 3.0, 10.5, (20.0, 400.0), probe="P9")
+
+
+def test_spectrum_cli_and_non_uniform_samples(tmp_path, capsys):
+    """``python -m sloshing spectrum``: table and figure of a reference sampled at uneven times (as interFoam writes)
+    and a candidate with a 100 Hz ripple; the uneven file is interpolated onto a uniform grid first and still shows
+    its own 100 Hz line where it has one; a band with lo >= hi is a one-line error (exit 2) that writes nothing."""
+    from sloshing import cli
+
+    s = scene.load(SCENE)
+    rng = np.random.default_rng(1)
+    t_u = np.cumsum(np.r_[0.0, rng.uniform(0.7e-3, 1.3e-3, 12000)])
+    t_u = t_u[t_u <= 12.0]
+    paths = []
+    for name, t, ripple in (("uneven", t_u, 3.0), ("ripple", np.arange(0, 12.0 + 5e-4, 1e-3), 7.0)):
+        base = 100.0 * np.sin(2 * np.pi * F * t) + ripple * np.sin(2 * np.pi * 100.0 * t)
+        ds = probes.make_dataset(t, np.stack([base, 0.5 * base, 0.1 * base], axis=1), s, solver="sph",
+                                 solver_version="0", dim=2, phases=1, resolution_m=0.004, n_elements=10, n_steps=10,
+                                 wall_time_s=1.0, device="cpu")
+        paths.append(str(tmp_path / f"{name}.nc"))
+        probes.write(ds, paths[-1])
+    out = tmp_path / "s.png"
+    assert cli.main(["spectrum", *paths, "--window", "3", "10.5", "--out", str(out)]) == 0
+    tab = pd.read_csv(tmp_path / "s.csv").set_index("run")
+    # the uneven grid's bins are 1/T apart, T = 7.5 s: its line lies within one bin of 100 Hz; linear
+    # interpolation between samples ~1 ms apart keeps most of a 100 Hz amplitude (it attenuates towards Nyquist)
+    assert abs(tab.loc["uneven", "peak_frequency_hz"] - 100.0) <= 1.0 / 7.5
+    assert 0.8 * 3.0 < tab.loc["uneven", "peak_amplitude_pa"] <= 3.0 * 1.01
+    assert tab.loc["ripple", "peak_frequency_hz"] == pytest.approx(100.0, abs=1.0 / 7.5)
+    assert out.exists() and "ripple: c0" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as e:
+        cli.main(["spectrum", *paths, "--window", "3", "10.5", "--band", "300", "20", "--out", str(tmp_path / "b.png")])
+    assert e.value.code == 2 and "band" in capsys.readouterr().err
+    assert not (tmp_path / "b.png").exists() and not (tmp_path / "b.csv").exists()
