@@ -187,23 +187,36 @@ def correct(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.
     if P.kind[i] == 0:
         v0 = P.vel_n[i]
         v1 = v0 + R.acc[i] * d
-        p = P.pos_n[i] + (v0 + v1) * (0.5 * d)
-        if prm.shift_a > 0.0:
-            p = p - R.shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
+        p = shifted(prm, R, i, P.pos_n[i] + (v0 + v1) * (0.5 * d), v1, d)
         if stray_check(prm, mat, mo, planes, P, C, i, p, v1, r, q) != 0:
             return
     elif P.kind[i] == KIND_ASIDE:
         return
     else:
-        dq = motion_sample_dq(mo, t1)
-        p = rigid_pos(P.ref[i], q, mo.axis_z)
-        v1 = rigid_vel(P.ref[i], q, dq, mo.axis_z)
-        if prm.mdbc == 0:
-            r = wp.max(r, mat.rho0)
-        else:
-            r = P.rho_n[i]        # mDBC: the fitted density holds through the step (refit at the next step)
+        p, v1, r = wall_state(prm, mat, mo, P, i, q, t1, r, P.rho_n[i])
     store(P, i, p, v1, r, tait_pressure(r, mat))
     flag_displacement(prm, L, C, i, p)
+
+
+@wp.func
+def shifted(prm: Params, R: Rates, i: int, p: wp.vec3, v1: wp.vec3, d: float) -> wp.vec3:
+    """A fluid particle's new position with particle shifting (Physics.shifting; DualSPHysics form
+    dr = -A h |v| dt grad C, A = Physics.shift_coef) [m]."""
+    if prm.shift_a > 0.0:
+        return p - R.shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
+    return p
+
+
+@wp.func
+def wall_state(prm: Params, mat: Material, mo: Motion, P: Particles, i: int, q: wp.vec3, t1: wp.float64,
+               r_dbc: float, r_mdbc: float):
+    """A wall particle at t1: position and velocity from the rigid tank motion (q = its pose at t1), density
+    r_dbc floored at rho0 (DBC) or r_mdbc, the fitted density held through the step (mDBC: refit at the next)."""
+    dq = motion_sample_dq(mo, t1)
+    r = r_mdbc
+    if prm.mdbc == 0:
+        r = wp.max(r_dbc, mat.rho0)
+    return rigid_pos(P.ref[i], q, mo.axis_z), rigid_vel(P.ref[i], q, dq, mo.axis_z), r
 
 
 @wp.func
@@ -286,21 +299,13 @@ def verlet(prm: Params, mats: wp.array(dtype=Material), mo: Motion, planes: wp.a
             v1 = v0 + a * d
         P.pos_n[i] = p0
         P.vel_n[i] = v0
-        p = p0 + v0 * d + a * (0.5 * d * d)
-        if prm.shift_a > 0.0:
-            p = p - R.shift[i] * (prm.shift_a * prm.h * wp.length(v1) * d)
+        p = shifted(prm, R, i, p0 + v0 * d + a * (0.5 * d * d), v1, d)
         if stray_check(prm, mat, mo, planes, P, C, i, p, v1, r, q) != 0:
             return
     elif P.kind[i] == KIND_ASIDE:
         return
     else:
-        dq = motion_sample_dq(mo, t1)
-        p = rigid_pos(P.ref[i], q, mo.axis_z)
-        v1 = rigid_vel(P.ref[i], q, dq, mo.axis_z)
-        if prm.mdbc == 0:
-            r = wp.max(r, mat.rho0)
-        else:
-            r = r0
+        p, v1, r = wall_state(prm, mat, mo, P, i, q, t1, r, r0)
     store(P, i, p, v1, r, tait_pressure(r, mat))
     flag_displacement(prm, L, C, i, p)
 
