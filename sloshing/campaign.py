@@ -246,6 +246,13 @@ def column_table(comparison: dict, paths: list[str], probe: str = "P1", allow_pa
                                        "column_lo_m", "column_hi_m", "ratio", "share", "t_start_s", "t_end_s"])
 
 
+def _gauge_pressure(name: str, ds: xr.Dataset, probe: str) -> xr.DataArray:
+    """Run ``name``'s pressure history at gauge ``probe``; a run without it is refused in one line."""
+    if probe not in ds["probe"].values:
+        raise ValueError(f"{name}: no gauge {probe} (gauges: {', '.join(map(str, ds['probe'].values))})")
+    return ds["pressure"].sel(probe=probe)
+
+
 CYCLE_PEAK_COLUMNS = ["run", "solver", "resolution_m", "probe", "cycle", "cycle_start_s", "peak_pa"]
 
 
@@ -259,10 +266,8 @@ def cycle_peak_table(datasets: dict[str, xr.Dataset], t_start: float, t_end: flo
         raise ValueError(f"the window [{t_start:g}, {t_end:g}] s holds no whole excitation period ({period} s)")
     rows = []
     for name, ds in datasets.items():
-        if probe not in ds["probe"].values:
-            raise ValueError(f"{name}: no gauge {probe} (gauges: {', '.join(map(str, ds['probe'].values))})")
         metrics.data_window({name: ds["time"].values}, t_start, t_start + n * period)
-        pk = metrics.cycle_peaks(ds["pressure"].sel(probe=probe), period, t_start, n)
+        pk = metrics.cycle_peaks(_gauge_pressure(name, ds, probe), period, t_start, n)
         for k in range(n):
             rows.append({"run": name, "solver": ds.attrs["solver"], "resolution_m": float(ds.attrs["resolution_m"]),
                          "probe": probe, "cycle": k, "cycle_start_s": float(pk["cycle_start"][k]),
@@ -287,10 +292,8 @@ def spectrum_table(datasets: dict[str, xr.Dataset], t_start: float, t_end: float
         raise ValueError(f"band must be 0 <= lo < hi Hz, got {band}")
     rows, spectra = [], {}
     for name, ds in datasets.items():
-        if probe not in ds["probe"].values:
-            raise ValueError(f"{name}: no gauge {probe} (gauges: {', '.join(map(str, ds['probe'].values))})")
         metrics.data_window({name: ds["time"].values}, t_start, t_end)
-        x = ds["pressure"].sel(probe=probe)
+        x = _gauge_pressure(name, ds, probe)
         f, a = metrics.amplitude_spectrum(x, t_start, t_end)
         k = (f >= lo) & (f <= hi)
         if not k.any():

@@ -381,6 +381,18 @@ def _mean_peak_np(x, t, period, t_start=None, n_cycles=9):
     return _cycle_peaks_np(x, t, period, t_start, n_cycles).mean(axis=-1)
 
 
+def _uniform_window_np(x, t, t_start, t_end, min_samples, what):
+    """(samples, dt) of ``x[..., :]`` in the closed window: as they are where the spacing is uniform (relative spread
+    <= 1e-6), else resampled linearly onto a uniform grid of as many points over the same span."""
+    s = _closed_window(t, t_start, t_end, min_samples, what)
+    xw, tw = x[..., s], t[s]
+    dtw = np.diff(tw)
+    if np.ptp(dtw) > 1e-6 * np.median(dtw):
+        tu = np.linspace(tw[0], tw[-1], tw.size)
+        return _interp_last_axis(xw, tw, tu), tu[1] - tu[0]
+    return xw, float(np.mean(dtw))
+
+
 def _interp_last_axis(y, ty, tq):
     """Linear interpolation of ``y[..., :]`` sampled at ``ty`` onto ``tq`` (inside ``ty``)."""
     tq = np.clip(tq, ty[0], ty[-1])
@@ -443,16 +455,8 @@ def _dominant_frequency_np(x, t, t_start=None, t_end=None, pad_factor=8):
         raise ValueError(f"last axis of x has {x.shape[-1]} samples, time has {t.size}")
     if pad_factor < 1:
         raise ValueError(f"pad_factor must be >= 1, got {pad_factor!r}")
-    s = _closed_window(t, t_start, t_end, 4, "frequency window")
-    xw, tw = x[..., s], t[s]
-    n = tw.size
-    dtw = np.diff(tw)
-    if np.ptp(dtw) > 1e-6 * np.median(dtw):
-        tu = np.linspace(tw[0], tw[-1], n)
-        xw = _interp_last_axis(xw, tw, tu)
-        dt = tu[1] - tu[0]
-    else:
-        dt = float(np.mean(dtw))
+    xw, dt = _uniform_window_np(x, t, t_start, t_end, 4, "frequency window")
+    n = xw.shape[-1]
     lead = xw.shape[:-1]
     xf = xw.reshape(-1, n)
     win = np.hanning(n + 2)[1:-1]  # nonzero end points
@@ -1055,27 +1059,8 @@ def amplitude_spectrum(x: xr.DataArray, t_start, t_end, *, dim="time") -> tuple[
     points over the same span, as :func:`dominant_frequency` does (a low-pass near the Nyquist frequency). NaN
     samples are refused.
     """
-    ts, y = _uniform_window(x, t_start, t_end, dim, "amplitude_spectrum")
-    w = np.hanning(len(y))
-    amp = 2.0 * np.abs(np.fft.rfft((y - y.mean()) * w)) / w.sum()
-    return np.fft.rfftfreq(len(y), ts[1] - ts[0]), amp
-
-
-def _uniform_window(x: xr.DataArray, t_start, t_end, dim, who: str) -> tuple[np.ndarray, np.ndarray]:
-    """(t, y) of one series over [t_start, t_end] on a uniform grid (linear interpolation where it is not)."""
-    t = _time_of(x, dim)
-    sel = (t >= t_start) & (t <= t_end)
-    y = np.asarray(x.transpose(dim, ...).values, dtype=float)[sel]
-    ts = t[sel]
-    if y.ndim != 1 or len(y) < 8:
-        raise ValueError(f"{who}: need one series of >= 8 samples in [{t_start}, {t_end}] s")
-    if not np.all(np.isfinite(y)):
-        raise ValueError(f"{who}: NaN in the window")
-    dt = np.diff(ts)
-    if np.ptp(dt) > 1e-6 * np.median(dt):
-        grid = np.linspace(ts[0], ts[-1], len(ts))
-        return grid, np.interp(grid, ts, y)
-    return ts, y
+    f, X, w = _hann_rfft(x, t_start, t_end, dim, "amplitude_spectrum")
+    return f, 2.0 * np.abs(X) / w.sum()
 
 
 def band_rms(x: xr.DataArray, t_start, t_end, f_lo, f_hi, *, dim="time") -> float:
@@ -1083,10 +1068,20 @@ def band_rms(x: xr.DataArray, t_start, t_end, f_lo, f_hi, *, dim="time") -> floa
     Hann-windowed spectrum with its power correction: mean square = 2 sum_band |X_k|^2 / (N sum w^2) (Parseval; the
     taper keeps a large slow slosh from leaking into a high band, which it does as 1/f^3 instead of 1/f). The
     samples as in :func:`amplitude_spectrum`."""
-    ts, y = _uniform_window(x, t_start, t_end, dim, "band_rms")
-    dt = ts[1] - ts[0]
-    w = np.hanning(len(y))
-    X = np.fft.rfft((y - y.mean()) * w)
-    f = np.fft.rfftfreq(len(y), dt)
+    f, X, w = _hann_rfft(x, t_start, t_end, dim, "band_rms")
     k = (f >= f_lo) & (f <= f_hi) & (f > 0)
-    return float(np.sqrt(2.0 * np.sum(np.abs(X[k]) ** 2) / (len(y) * np.sum(w ** 2))))
+    return float(np.sqrt(2.0 * np.sum(np.abs(X[k]) ** 2) / (w.size * np.sum(w ** 2))))
+
+
+def _hann_rfft(x: xr.DataArray, t_start, t_end, dim, who: str):
+    """(frequency [Hz], rFFT of the window's mean-free Hann-tapered samples, the taper) of one series, on a uniform
+    grid (_uniform_window_np); at least 8 samples, no NaN."""
+    t = _time_of(x, dim)
+    y = np.asarray(x.transpose(dim, ...).values, dtype=float)
+    if y.ndim != 1:
+        raise ValueError(f"{who}: need one series, got dims {x.dims}")
+    yw, dt = _uniform_window_np(y, t, t_start, t_end, 8, f"{who} window")
+    if not np.all(np.isfinite(yw)):
+        raise ValueError(f"{who}: NaN in the window")
+    w = np.hanning(yw.size)
+    return np.fft.rfftfreq(yw.size, dt), np.fft.rfft((yw - yw.mean()) * w), w
