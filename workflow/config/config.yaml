@@ -243,7 +243,7 @@ campaigns:
       gpu-gap-fine-0.8mm: [sph-dp0.8mm-alpha0.01, sph-dp0.8mm-accurate, sph-dp0.8mm-cs20]
 
   interior:
-    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 and 0.8 mm (the paper's settings, preset accurate, mDBC walls with the rho0 floor, and the last two together) as GPU batches; and at dp 5 mm the two two-phase models (riemann, the paper's mokos) beside one phase, all with Table 6's constants (issue #12 item 2)."
+    description: "Is SPH's low P1 a wall effect or the flow's? (issue #14 item 3). The gap-fine study's p25 sway (0.5 s settle, to 18 s) on scene p25-sway-1.08hz-6.52mm-interior: P1 on the wall and pressure points in the water at P1's height 2, 4 and 10 mm in from the wall, read by both solvers; interFoam at 6/4/3 mm on the CPU, 2D SPH at dp 1.6 and 0.8 mm (the paper's settings, preset accurate, mDBC walls with the rho0 floor, and the last two together) as GPU batches; and at dp 5 mm the two two-phase models (riemann, the paper's mokos) beside one phase, all with Table 6's constants (issue #12 item 2), and at dp 0.8 mm the cheap model beside one phase with Table 6's h and c0 (issue #12: does the air close the gap at the paper's dp?)."
     on_divergence: record
     runs:
       of-6mm:       {solver: openfoam, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.006, end_time_s: 18.0, settle_s: 0.5}
@@ -289,6 +289,16 @@ campaigns:
       sph-5mm-mokos-x100: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 100.0}}
       sph-5mm-mokos-x300: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 300.0}}
       sph-5mm-mokos-x1000: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 1000.0}}
+      # the two-phase question at the paper's dp (issue #12, "does two-phase close the gap?"): the cheap model and one
+      # phase with the same Table 6 h and c0 (coefh 0.95, coefsound 65), so that the air is the one difference
+      sph-dp0.8mm-t6:      {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefh: 0.95, coefsound: 65}}
+      sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
+      # why the paper's model without X still carries an air pressure (P2 mean 35.9 Pa over 10.5-18 s against riemann's
+      # 2.0; docs/results/two-phase-5mm): X = 0 with the density diffusion off, in Fourtakas' form, and with
+      # the walls read through the air EOS by the air
+      sph-5mm-mokos-x0-dd0:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: none}}
+      sph-5mm-mokos-x0-ddf:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: fourtakas}}
+      sph-5mm-mokos-x0-awa:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, air_wall_pressure: air}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -309,6 +319,12 @@ campaigns:
       - {name: p25-sway-mokos-x-5mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [sph-5mm-riemann, sph-5mm-mokos-x0, sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000,
                       sph-5mm-mokos]}
+      # one phase against the cheap two-phase model at the paper's dp, both with Table 6's h and c0
+      - {name: p25-sway-air-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
+         candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
+      # what moves the air pressure of the paper's model without X (its base sph-5mm-mokos-x0: p25-sway-mokos-5mm)
+      - {name: p25-sway-mokos-air-5mm, reference: of-3mm, window_s: [10.5, 18.0],
+         candidates: [sph-5mm-mokos-x0-dd0, sph-5mm-mokos-x0-ddf, sph-5mm-mokos-x0-awa]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
@@ -329,6 +345,7 @@ campaigns:
       gpu-interior-air-5mm: [sph-5mm-t6, sph-5mm-riemann, sph-5mm-mokos]
       gpu-interior-mokos-5mm: [sph-5mm-mokos-x0, sph-5mm-mokos-a0, sph-5mm-mokos-x0a0, sph-5mm-mokos-ca140, sph-5mm-mokos-shift]
       gpu-interior-mokos-x-5mm: [sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000]
+      gpu-interior-air-0.8mm: [sph-dp0.8mm-riemann, sph-dp0.8mm-t6, sph-5mm-mokos-x0-dd0, sph-5mm-mokos-x0-ddf, sph-5mm-mokos-x0-awa]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
