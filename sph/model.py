@@ -112,7 +112,8 @@ class Params:
     stray_max: int
     """more set-aside particles than this stop the run (ERR_STRAYS)"""
     air_wall_mode: int
-    """two-phase walls read by air: 0 pressure of the air EOS at the wall's compression, 1 the wall's (water) pressure"""
+    """two-phase walls read by air: 0 pressure of the air EOS at the wall's compression, 1 the wall's (water) pressure,
+    2 the air particle's own state carried to the wall by the hydrostatic head (walls then compressed by water only)"""
     air_delta_interface: int
     """two-phase: 1 drops delta-SPH for air particles with water neighbours (as for wall neighbours)"""
 

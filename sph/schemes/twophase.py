@@ -30,7 +30,8 @@ units (rho = rho_hat rho0_W). For a fluid particle a (k(a) its phase) and a neig
       rho_seen = rho_hat rho0_k(a), V_seen = dp^dim / rho_hat, m_seen = rho0_k(a) dp^dim, and
       P_seen = P_k(a)(rho_seen) (Params.air_wall_mode 0, docs Sec. 1.5), or, for air, the wall's own pressure
       P_W(rho_hat rho0_W) (mode 1, the riemann default: with mode 0 air at c_A = c_W crept down the DBC seam
-      between wall and water, docs Sec. 6.1).
+      between wall and water, docs Sec. 6.1), or, for air, its own state (mode 2, 'self': rho_seen = rho_a,
+      P_seen = P_a + rho_a g . r_ba, self_wall_pressure; such walls are compressed by water only).
   walls (B1): drho_w/dt = rho_w sum_{b fluid} V_b v_wb . grad_w W_wb (volume form: air compresses walls too); in
       mokos with air_wall_mode 1 each term weighted by K_k(b)/K_W (wall_weight: a wall gains the pressure b's own
       phase would, docs Sec. 6.3, change 1).
@@ -150,6 +151,24 @@ def full_pressure(prm: Params, p: float, rho: float, air: bool) -> float:
 
 
 @wp.func
+def self_wall_pressure(prm: Params, p_a: float, rho_a: float, c_a: float, r_ab: wp.vec3, vn_ab: float) -> float:
+    """'self' walls (Params.air_wall_mode 2): the pressure a wall particle b shows air particle a,
+    P_b = P_a + rho_a g . (r_b - r_a) - 2 rho_a c_a min(vn_ab, 0) [Pa], vn_ab = (v_a - v_b) . r_ab / |r_ab| [m/s]:
+    a's own pressure carried to b by the hydrostatic head (Adami et al. 2012 eq. 27 for one fluid neighbour,
+    doi:10.1016/j.jcp.2012.05.005; the tank's acceleration left out, rho_A a_tank dp ~ 1e-3 Pa), and the mirror's
+    impedance term on approach only, which makes the pair's (P_a + P_b)/2 the acoustic Riemann state of a against
+    its mirror image in the wall (Zhang, Hu & Adams 2017, doi:10.1016/j.jcp.2017.02.016, wall state
+    u_w = 2 u_wall - u_a, dissipation limiter 1 on compression and 0 on expansion). Without that term the air next to
+    the walls of p50-rest ran away within 0.4 s (docs/TWO_PHASE.md Sec. 6.6). mokos: a's full eq.-13 pressure, since
+    walls enter the pair with their pressure as it stands (full_pressure). The contact is then as stiff as the air,
+    where 'wall' mode shows air a wall of the water's stiffness (K_W / K_A = 829 in riemann, Sec. 6.2)."""
+    p = full_pressure(prm, p_a, rho_a, True) - rho_a * wp.dot(prm.gravity, r_ab)
+    if vn_ab < 0.0:
+        p -= 2.0 * rho_a * c_a * vn_ab
+    return p
+
+
+@wp.func
 def wall_weight(mat_b: Material, mat_w: Material) -> float:
     """K_k(b) / K_W, K = rho0 c0^2: the weight of fluid b's compression of a wall in (B1) for mokos, so that a wall
     stored in water units gains the pressure b's own phase would (air compresses a wall as air, 15x softer than
@@ -177,6 +196,8 @@ def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSum
         drho_w = continuity_volume(rho_a, mat_b.mass / rho_b, v_a - v_b, r_ab * kernel_gradient_factor(prm, r2))
         if prm.two_phase == 1 and prm.air_wall_mode == 1:
             drho_w *= wall_weight(mat_b, mats[WATER])
+        if prm.air_wall_mode == 2 and P.mat[j] != WATER:
+            drho_w = 0.0             # 'self': the air reads no wall state, so it does not compress walls either
         out.drho += drho_w
         return out
     if wall_b:
@@ -185,6 +206,10 @@ def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSum
         p_b = vpj[3]
         if phase_a != WATER and prm.air_wall_mode == 0:
             p_b = tait_pressure(rho_seen, mat_a)
+        if phase_a != WATER and prm.air_wall_mode == 2:
+            rho_hat = rho_a / mat_a.rho0
+            rho_seen = rho_a
+            p_b = self_wall_pressure(prm, prs_a, rho_a, mat_a.c0, r_ab, wp.dot(v_a - v_b, r_ab) / wp.sqrt(r2))
         return _pair(prm, out, True, True, r_ab, r2, v_a, v_b, rho_a, inv_rho_a, prs_a, rho_seen, p_b, mat_a.mass,
                      prm.vol0 / rho_hat, mat_a, mat_a.c0, mat_a.rho0 * mat_a.c0, False, d_coef, phase_a != WATER,
                      want_shift)
