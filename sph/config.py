@@ -181,9 +181,10 @@ class TwoPhase:
     the wall's own (water) pressure, 'self' = the air particle's own pressure and density carried to the wall
     particle by the hydrostatic head (pairwise Adami et al. 2012, doi:10.1016/j.jcp.2012.05.005, as in the
     Riemann-SPH wall of Zhang, Hu & Adams 2017, doi:10.1016/j.jcp.2017.02.016), and walls compressed by water only
-    (None: 'self' for riemann: with 'wall' its closed air at rest carried a spurious 20-24 Pa, 'self' 0.5-1.4 Pa;
-    'wall' for mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s of p25 sway at dp 5 mm, with 'wall'
-    0.05-0.09 m/s; docs/TWO_PHASE.md Sec. 1.5, 6.1, 6.3, 6.6)"""
+    (None: 'wall' for both models. riemann at rest: 'wall' leaves the closed air at a spurious 20-24 Pa, 'self'
+    0.5-1.4 Pa; but in the p25 sway 'self' raised its air gauge to 18 Pa at dp 5 mm ('wall' 2 Pa) and let air out
+    through the side wall at dp 0.8 mm (stopped at 8.26 s). mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s
+    of p25 sway at dp 5 mm, with 'wall' 0.05-0.09 m/s; docs/TWO_PHASE.md Sec. 1.5, 6.1, 6.3, 6.6)"""
     air_delta_interface: bool = False
     """drop delta-SPH for air particles with water neighbours, as for wall neighbours (DELTA_Dynamic): keeps the
     interface at rest (docs/TWO_PHASE.md Sec. 6.1); off by default: with it the p25 8.66 deg roll blew up at dp 5 mm"""

@@ -318,15 +318,25 @@ def _phase_masks(s):
 
 @pytest.fixture(scope="module")
 def rest_with_air():
-    """p50-rest with air (docs Sec. 5.2), riemann with its defaults ('self' walls, no air_delta_interface: with 'wall'
-    walls the air needed that rule against creeping into the top water row, and the rule made a cushion of its own,
-    docs Sec. 6.2 item 2, 6.6), dp 5 mm, coefsound 20 (as test_sph_hydrostatic.py), 1.5 s settle + 2 s record (~4.5 min):
+    """p50-rest with air (docs Sec. 5.2), riemann with air_delta_interface (without it air creeps into the top water
+    row, docs Sec. 6.1), dp 5 mm, coefsound 20 (as test_sph_hydrostatic.py), 1.5 s settle + 2 s record (~4.5 min):
     P1 window means of the hydrodynamic record and the closed air's mean gauge pressure (its cushion) per 0.2 s
     window, in units of rho g depth; interface, crossing and isolated-air numbers at every 0.1 s sample."""
+    return _rest_with_air(air_delta_interface=True)
+
+
+@pytest.fixture(scope="module")
+def rest_with_air_self():
+    """The same case with the air reading walls as itself ('self', docs Sec. 6.6) and no air_delta_interface (whose
+    one-sided delta sum makes a cushion of its own, Sec. 6.2 item 2)."""
+    return _rest_with_air(air_wall_pressure="self")
+
+
+def _rest_with_air(**opts):
     scene = sloshing.scene.load("p50-rest")
     dp, settle, window = 0.005, 1.5, 2.0
     cfg = sph.RunConfig.flat(dim=2, dp=dp, device="cpu", progress=False, end_time=settle + window, phases=2,
-                             two_phase="riemann", coefh_two_phase=None, coefsound_two_phase=20.0)
+                             two_phase="riemann", coefh_two_phase=None, coefsound_two_phase=20.0, **opts)
     s = sph.make_solver(scene, cfg)
     d = scene.fill_depth_m
     worst = []
@@ -381,14 +391,29 @@ def test_closed_tank_at_rest_with_air(rest_with_air):
 
 
 @pytest.mark.slow
+def test_closed_tank_at_rest_self_walls(rest_with_air_self):
+    """Issue #12 item 5 as written, with the air reading walls as itself (`air_wall_pressure: self`, an option, not
+    the default: in the p25 sway it raised the air gauge at dp 5 mm and let air through a wall at dp 0.8 mm, docs
+    Sec. 6.6): raw P1 window means within +-2 % of rho g depth (2026-12-25: +0.98 ... +1.75 %, the air at 0.5-1.4 Pa),
+    the interface and crossing bounds of test_closed_tank_at_rest_with_air, no isolated air."""
+    r = rest_with_air_self
+    assert np.all(np.abs(r["means"]) < 0.02)
+    assert r["worst"][:, 1].max() < 1.0                  # interface within one dp of the calm level (issue #12)
+    assert r["worst"][:, 2].max() < 1.0 and r["worst"][:, 3].max() < 1.0
+    assert r["isolated"] == 0
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="riemann at dp 5 mm: the closed air carries a spurious gauge pressure of "
+                   "3.4-4.0 % of rho g depth (DBC wall memory read by the air, docs Sec. 6.2), so raw P1 reads "
+                   "+4.2 ... +4.6 % ('self' walls meet it at rest, test above, but are not the default); strict: passing "
+                   "means the cause is fixed and this mark must go")
 def test_closed_tank_at_rest_p1_issue_criterion(rest_with_air):
     """Issue #12 item 5, as written: P1 within +-2 % of rho g depth with the mixture pressure, X removed. What the
     gauge must read: the probe contract subtracts the calm state (sloshing.probes.CALM_DEFINITION; for phases 2
     Scene.calm_pressure_pa = rho_W g (d - z) below the surface, the air column above it), and the air of a closed tank
     at rest keeps the pressure it was closed with (its mass and volume do not change), so the record must read 0:
-    every 0.2 s window mean within +-0.02 rho g depth, the raw record with no correction for the air. With 'wall'
-    walls it read +4.2 ... +4.6 % (a strict xfail until 2026-12-25: the air's cushion of 20-24 Pa); with 'self' walls
-    +0.98 ... +1.75 % (docs Sec. 6.6)."""
+    every 0.2 s window mean within +-0.02 rho g depth, the raw record with no correction for the air."""
     assert np.all(np.abs(rest_with_air["means"]) < 0.02)
 
 

@@ -114,7 +114,7 @@ campaigns:
       p50-roll-sph2d-0.8mm: {solver: sph, scene: p50-roll-1.30hz-8.66deg, dim: 2, resolution_m: 0.0008}
       # two-phase SPH (issue #12): the cheap Riemann model (one sound speed, single-phase dt; docs/TWO_PHASE.md),
       # Table 6's coefh 0.95 / coefsound 65; the like-for-like candidate for the two-phase VOF reference
-      p25-sway-sph2d-1.6mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, options: {phases: 2, two_phase: riemann, air_wall_pressure: wall}}
+      p25-sway-sph2d-1.6mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, options: {phases: 2, two_phase: riemann}}
       p25-sway-sph2d-0.8mm-air: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
       p25-roll-sph2d-0.8mm-air: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
       p50-sway-sph2d-0.8mm-air: {solver: sph, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.0008, options: {phases: 2, two_phase: riemann}}
@@ -197,7 +197,7 @@ campaigns:
       # 0.95 / 65), so that only the air differs from sph-base
       # (a first run stopped at t = 10.49 s on 2026-12-18: an air particle entered the water body under the
       # air_isolated abort, then the default; entrained air is physical in this sway, so this run counts it)
-      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, air_wall_pressure: wall, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
+      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
     comparisons:
       - {name: p25-sway, reference: of-3mm, window_s: [10.5, 18.0], base: sph-base,
          candidates: [of-6mm, of-4mm, sph-base, sph-cs60, sph-alpha0.01, sph-fourtakas, sph-offset1.0h, sph-offset2.0h,
@@ -223,7 +223,7 @@ campaigns:
       sph-offset1.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {gauge_offset_h: 1.0}}
       sph-offset2.0h: {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {gauge_offset_h: 2.0}}
       # the cheap air phase with the base's coefh 1.2 and coefsound 60 (not Table 6's 0.95 / 65): only the air differs
-      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: wall, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
+      sph-air:       {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0016, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null, air_isolated: count}}
       sph-dp0.8mm:   {solver: sph, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       # the changes that moved P1 most at 1.6 mm (artificial viscosity; sound speed; preset accurate), again at the paper's
       # dp 0.8 mm (batch gpu-gap-fine-0.8mm)
@@ -274,7 +274,7 @@ campaigns:
       # where the paper's model runs in minutes on a GPU (dt 3.9 us): both with Table 6's constants, and one phase
       # with Table 6's h and c0 (coefh 0.95, coefsound 65), so that the air is the one difference
       sph-5mm-t6:      {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {coefh: 0.95, coefsound: 65}}
-      sph-5mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: wall}}
+      sph-5mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
       # made (2026-12-25, tree 6b63d0d) when mokos' X defaulted to rho_W g H_tank: that X pinned here (the default is 0 since)
       sph-5mm-mokos:   {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 2056.39182}}
       # why the paper's model does not slosh at dp 5 mm (docs/results/two-phase-5mm: its wall elevations hardly move,
@@ -292,13 +292,16 @@ campaigns:
       # the two-phase question at the paper's dp (issue #12, "does two-phase close the gap?"): the cheap model and one
       # phase with the same Table 6 h and c0 (coefh 0.95, coefsound 65), so that the air is the one difference
       sph-dp0.8mm-t6:      {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefh: 0.95, coefsound: 65}}
-      sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
+      # made (2026-12-25, tree 90176e1) while 'self' walls were riemann's default: air left through the left wall from
+      # 4.35 s on and the run stopped at 8.26 s on its stray budget (docs/TWO_PHASE.md Sec. 6.6); its 'wall' twin is
+      # batch gpu-interior-air-wall-0.8mm (not run yet: ~900 s of an H200)
+      sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
+      sph-dp0.8mm-riemann-wall: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
       # why the paper's model without X still carries an air pressure (P2 mean 35.9 Pa over 10.5-18 s against riemann's
-      # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', riemann's default since 2026-12-25,
-      # docs/TWO_PHASE.md Sec. 6.6), and with the density diffusion off; and riemann at dp 5 mm with its 'self' walls
+      # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', docs/TWO_PHASE.md Sec. 6.6), and with the density diffusion off; and riemann at dp 5 mm with its 'self' walls
       sph-5mm-mokos-x0-self: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, air_wall_pressure: self}}
       sph-5mm-mokos-x0-dd0:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: none}}
-      sph-5mm-riemann-self:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
+      sph-5mm-riemann-self:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -319,9 +322,12 @@ campaigns:
       - {name: p25-sway-mokos-x-5mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [sph-5mm-riemann, sph-5mm-mokos-x0, sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000,
                       sph-5mm-mokos]}
-      # one phase against the cheap two-phase model at the paper's dp, both with Table 6's h and c0
+      # one phase with Table 6's h and c0 at the paper's dp (the cheap two-phase model's 'wall' twin joins it once
+      # batch gpu-interior-air-wall-0.8mm has run); and the 'self' run over the seconds it covers (it stopped at 8.26 s)
       - {name: p25-sway-air-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
-         candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
+         candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6]}
+      - {name: p25-sway-air-0.8mm-early, reference: of-3mm, window_s: [4.5, 8.2],
+         candidates: [of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
       # the walls read as itself by the air, both models, and the paper's model without density diffusion (their bases
       # with 'wall' walls: sph-5mm-riemann in p25-sway-air-5mm, sph-5mm-mokos-x0 in p25-sway-mokos-5mm)
       - {name: p25-sway-air-self-5mm, reference: of-3mm, window_s: [10.5, 18.0],
@@ -346,8 +352,9 @@ campaigns:
       gpu-interior-air-5mm: [sph-5mm-t6, sph-5mm-riemann, sph-5mm-mokos]
       gpu-interior-mokos-5mm: [sph-5mm-mokos-x0, sph-5mm-mokos-a0, sph-5mm-mokos-x0a0, sph-5mm-mokos-ca140, sph-5mm-mokos-shift]
       gpu-interior-mokos-x-5mm: [sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000]
-      gpu-interior-air-0.8mm: [sph-dp0.8mm-riemann, sph-dp0.8mm-t6, sph-5mm-riemann-self, sph-5mm-mokos-x0-self,
-                               sph-5mm-mokos-x0-dd0]
+      gpu-interior-air-0.8mm: [sph-dp0.8mm-riemann, sph-dp0.8mm-t6, sph-5mm-riemann-self]
+      gpu-interior-air-self-5mm: [sph-5mm-mokos-x0-self, sph-5mm-mokos-x0-dd0]
+      gpu-interior-air-wall-0.8mm: [sph-dp0.8mm-riemann-wall]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
@@ -357,7 +364,7 @@ campaigns:
       of-4mm:     {solver: openfoam, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.004, end_time_s: 16.5}
       sph-1phase: {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, end_time_s: 16.5, options: {coefsound: 20}}
       # the cheap two-phase model with the single-phase run's coefh 1.2 / coefsound 20, so only the air differs
-      sph-air:    {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, end_time_s: 16.5, options: {coefsound: 20, phases: 2, two_phase: riemann, air_wall_pressure: wall, coefh_two_phase: null, coefsound_two_phase: null}}
+      sph-air:    {solver: sph, scene: p25-roll-1.04hz-8.66deg, dim: 2, resolution_m: 0.005, end_time_s: 16.5, options: {coefsound: 20, phases: 2, two_phase: riemann, coefh_two_phase: null, coefsound_two_phase: null}}
     comparisons:
       - {name: p25-roll, reference: of-4mm, window_s: [15.0, 16.5], candidates: [sph-1phase, sph-air]}
 
