@@ -166,6 +166,40 @@ def test_reduction_to_single_phase():
     assert s2.scheme_name == "twophase" and s1.scheme_name == "wcsph"
 
 
+def _box_rates(s, wall_rho_factor=1.0, air_speed=0.0):
+    """Accelerations and density rates of the closed air-water box after one interaction pass, from its initial
+    state with the walls' densities scaled (a wall memory of water impacts) and random air velocities [m/s]."""
+    kind, mat = s.state.kind.numpy(), s.state.mat.numpy()
+    rho = s.state.rho.numpy().copy()
+    rho[kind == 1] *= wall_rho_factor
+    vel = np.zeros((s.n, 3), dtype=np.float32)
+    air = (kind == 0) & (mat == 1)
+    vel[air] = (air_speed * np.random.default_rng(7).normal(size=(int(air.sum()), 3))).astype(np.float32)
+    vel[:, 1] = 0.0
+    s.state.rho.assign(rho.astype(np.float32))
+    s.state.vel.assign(vel)
+    wp.launch(sph.integrator.init_pressure, s.n, inputs=[s.model.materials, s.state.particles], device="cpu")
+    s.refresh_packed()
+    s.rebuild_lists()
+    s.interact(1)
+    return s.state.acc.numpy().copy(), s.state.drho.numpy().copy(), air, kind == 1
+
+
+@pytest.mark.parametrize("mode", ["self", "wall"])
+def test_self_walls_show_air_its_own_state(mode):
+    """'self' walls (docs Sec. 6.6): the air reads no wall state, so its accelerations do not change when the walls
+    carry a memory of 5 % compression (with 'wall' walls they do: the cushion of Sec. 6.2), and air does not compress
+    walls (B1 over water only: with everything else at rest, moving air leaves the walls' density rates at 0)."""
+    _, s = _two_phase_box(delta=0.0, air_wall_pressure=mode)
+    acc0, _, air, wall = _box_rates(s)
+    acc1, _, _, _ = _box_rates(s, wall_rho_factor=1.05)
+    _, drho, _, _ = _box_rates(s, air_speed=0.05)
+    scale = np.abs(acc1[air]).max()
+    changed = np.abs(acc1[air] - acc0[air]).max() > 1e-3 * scale
+    compressed = np.abs(drho[wall]).max() > 0.0
+    assert changed == (mode == "wall") and compressed == (mode == "wall")
+
+
 def test_initial_state_two_phase():
     """Water below the calm level and air above it, hydrostatic with X removed (docs Sec. 1.7); the gauges read
     the mixture pressure with X removed."""
