@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -162,3 +163,29 @@ def test_targets_refuses_missing_or_foreign_files_in_one_line(tmp_path):
     r = _run([str(ROOT / "benchmarks/targets.py"), "--batch", str(bad), "--out", str(out)], tmp_path)
     assert r.returncode != 0 and "Traceback" not in r.stderr and not out.exists()
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_air_state_bins_the_air_by_its_distance_from_walls_and_water(tmp_path):
+    """benchmarks/air_state.py on a restart-like file: a wall row at z = 0, a water row at z = 10 dp, air rows between
+    them at 0.3, 1, 3 dp from the wall (one in the wall's layer) with pressures 1, 2, 3 Pa; 5.5 dp from both in the
+    middle reads as bulk."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import air_state
+
+    dp = 0.01
+    x = np.arange(20) * dp
+    rows = [(0.0, 1, 0, 0.0), (10 * dp, 0, 0, 0.0), (0.3 * dp, 0, 1, 1.0), (1.0 * dp, 0, 1, 2.0), (3.0 * dp, 0, 1, 3.0),
+            (5.5 * dp, 0, 1, 4.0)]
+    pos = np.concatenate([np.stack([x, 0 * x, 0 * x + z], 1) for z, *_ in rows])
+    kind = np.concatenate([np.full(x.size, k) for _, k, _, _ in rows])
+    mat = np.concatenate([np.full(x.size, m) for _, _, m, _ in rows])
+    prs = np.concatenate([np.full(x.size, p) for *_, p in rows])
+    f = tmp_path / "r.npz"
+    np.savez(f, pos=pos.astype(np.float32), kind=kind, mat=mat, prs=prs.astype(np.float32), time=np.array([1.5]),
+             fingerprint=np.array(json.dumps({"config.dp": dp})))
+    out = air_state.air_state(air_state.load(str(f)))
+    assert out["air_particles"] == 80 and out["inside_wall_layer"] == 20
+    assert out["p_by_wall_distance_dp"]["0.0-0.5"] == (20, 1.0) and out["p_by_wall_distance_dp"]["0.8-1.2"] == (20, 2.0)
+    assert out["p_bulk_pa"] == 3.5            # 3 dp from the wall (7 from water) and 5.5 dp (4.5 from water)
+    assert out["nearest_water_dp_min_1pct"][0] == pytest.approx(4.5)
+    assert out["p_next_to_water_pa"] is None
