@@ -248,9 +248,10 @@ def wave_lines(case: Case, cfg: RunConfig) -> WaveLines:
                      z=(np.concatenate(zs) if zs else np.zeros(1)).astype(np.float32))
 
 
-def _particle_at(idx: int, p) -> str:
-    """'particle i at (x, y, z) = (...) m': where an error or a set-aside particle was."""
-    return f"particle {idx} at (x, y, z) = ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m"
+def _particle_at(idx: int, p, phase: str = "") -> str:
+    """'particle i at (x, y, z) = (...) m': where an error or a set-aside particle was, with its phase in a two-phase
+    run ('... m (air)')."""
+    return f"particle {idx} at (x, y, z) = ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m" + (f" ({phase})" if phase else "")
 
 
 def stray_limit(cfg: RunConfig, n_fluid: int) -> int:
@@ -748,7 +749,7 @@ class Solver:
             code, idx, step = int(err[1]), int(err[2]), int(err[3])
             p = self.state.err_pos.numpy()[0]
             t = float(self.state.err_time.numpy()[0])
-            where = _particle_at(idx, p) if idx >= 0 else \
+            where = _particle_at(idx, p, self._phase_of(idx)) if idx >= 0 else \
                 f"dt = {p[0]:.3g} s" if code == 4 else "global"
             if code == ERR_SKIN_OVERRUN and self.cfg.numerics.skin_overrun == "rebuild":
                 self.recover_skin_overrun(f"t = {t:.6f} s, step {step}; {where}")
@@ -1123,7 +1124,13 @@ class Solver:
         reason, idx, step = (int(v) for v in self.state.aside.numpy()[1:4])
         p = self.state.aside_pos.numpy()[0]
         t = float(self.state.aside_time.numpy()[0])
-        return f"t = {t:.6f} s, step {step}: {ERR_TEXT.get(reason, reason)}; {_particle_at(idx, p)}"
+        return f"t = {t:.6f} s, step {step}: {ERR_TEXT.get(reason, reason)}; {_particle_at(idx, p, self._phase_of(idx))}"
+
+    def _phase_of(self, idx: int) -> str:
+        """The material name of particle idx in a two-phase run ('water', 'air'); '' in one phase or out of range."""
+        if len(self.materials) < 2 or not 0 <= idx < self.n:
+            return ""
+        return self.materials[int(self.state.mat.numpy()[idx])].name
 
     def air_isolated_count(self) -> int:
         """(particle, step) events of an air particle isolated in the water so far (air_isolated = 'count')."""

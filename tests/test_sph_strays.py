@@ -86,3 +86,17 @@ def test_a_set_aside_particle_does_not_bound_the_time_step():
     dt_free, dt_parked = (float(s.state.clock.dt.numpy()[0]) for s in (free, parked))
     # at rest dt = CFL h / c_max of the particles in the run; the parked one would make it 1.19^-3 = 0.59 x that
     assert dt_parked == pytest.approx(dt_free, rel=1e-3), (dt_parked, dt_free)
+
+
+@pytest.mark.parametrize("phase", ["air", "water"])
+def test_a_two_phase_stray_says_its_phase(phase):
+    """In a two-phase run the set-aside record says which phase left (an air particle out through a wall is a
+    different defect from a water particle in a run-up sheet; docs/TWO_PHASE.md Sec. 6.6)."""
+    cfg = RunConfig.flat(dim=2, dp=0.006, device="cpu", progress=False, end_time=0.002, phases=2, two_phase="riemann")
+    s = sph.make_solver("p25-rest", cfg)
+    mat, kind = s.state.mat.numpy(), s.state.kind.numpy()
+    i = int(np.flatnonzero((kind == 0) & (mat == (1 if phase == "air" else 0)))[0])
+    _throw_out(s, i)
+    s.run()
+    first = s.set_aside_first()
+    assert s.set_aside_count() == 1 and f"particle {i} at" in first and first.endswith(f" m ({phase})")
