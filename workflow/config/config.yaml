@@ -298,7 +298,8 @@ campaigns:
       sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       sph-dp0.8mm-riemann-wall: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
       # why the paper's model without X still carries an air pressure (P2 mean 35.9 Pa over 10.5-18 s against riemann's
-      # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', docs/TWO_PHASE.md Sec. 6.6), and with the density diffusion off; and riemann at dp 5 mm with its 'self' walls
+      # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', docs/TWO_PHASE.md Sec. 6.6), and
+      # with the density diffusion off; and riemann at dp 5 mm with 'self' walls
       sph-5mm-mokos-x0-self: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, air_wall_pressure: self}}
       sph-5mm-mokos-x0-dd0:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: none}}
       sph-5mm-riemann-self:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
