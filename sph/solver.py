@@ -1130,7 +1130,7 @@ class Solver:
         """The material name of particle idx in a two-phase run ('water', 'air'); '' in one phase or out of range."""
         if len(self.materials) < 2 or not 0 <= idx < self.n:
             return ""
-        return self.materials[int(self.state.mat.numpy()[idx])].name
+        return self.materials[int(self.state.mat[idx:idx + 1].numpy()[0])].name
 
     def air_isolated_count(self) -> int:
         """(particle, step) events of an air particle isolated in the water so far (air_isolated = 'count')."""

@@ -192,12 +192,12 @@ def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSum
     out = s
     if not fluid_a:
         # wall a, fluid b (B1): volume form over both phases (rho_a is the wall's water-unit density)
+        if prm.air_wall_mode == 2 and P.mat[j] != WATER:
+            return out               # 'self': the air reads no wall state, so it does not compress walls either
         mat_b = mats[P.mat[j]]
         drho_w = continuity_volume(rho_a, mat_b.mass / rho_b, v_a - v_b, r_ab * kernel_gradient_factor(prm, r2))
         if prm.two_phase == 1 and prm.air_wall_mode == 1:
             drho_w *= wall_weight(mat_b, mats[WATER])
-        if prm.air_wall_mode == 2 and P.mat[j] != WATER:
-            drho_w = 0.0             # 'self': the air reads no wall state, so it does not compress walls either
         out.drho += drho_w
         return out
     if wall_b:
