@@ -327,6 +327,11 @@ campaigns:
       # batch gpu-interior-air-wall-0.8mm has run); and the 'self' run over the seconds it covers (it stopped at 8.26 s)
       - {name: p25-sway-air-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6]}
+      # the cheap model with 'wall' walls at the paper's dp (batch gpu-interior-air-wall-0.8mm), a comparison of its own
+      # so that it can be made without sph-dp0.8mm-t6's probe file (that run's row: p25-sway-air-0.8mm, same reference
+      # and window)
+      - {name: p25-sway-air-wall-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
+         candidates: [of-6mm, of-4mm, sph-dp0.8mm-riemann-wall]}
       - {name: p25-sway-air-0.8mm-early, reference: of-3mm, window_s: [4.5, 8.2],
          candidates: [of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
       # the walls read as itself by the air, both models, and the paper's model without density diffusion (their bases
