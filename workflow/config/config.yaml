@@ -297,6 +297,9 @@ campaigns:
       # batch gpu-interior-air-wall-0.8mm (not run yet: ~900 s of an H200)
       sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       sph-dp0.8mm-riemann-wall: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
+      # the same with preset fast's sound speed (coefsound 20 for the water, and so for riemann's air): a third of the
+      # steps, the cheap model's bid for issue #12's 10 min for 35 s at dp 0.8 mm
+      sph-dp0.8mm-riemann-wall-cs20: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, coefsound_two_phase: 20.0}}
       # why the paper's model without X still carries an air pressure (P2 mean 35.9 Pa over 10.5-18 s against riemann's
       # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', docs/TWO_PHASE.md Sec. 6.6), and
       # with the density diffusion off; and riemann at dp 5 mm with 'self' walls
@@ -331,7 +334,7 @@ campaigns:
       # so that it can be made without sph-dp0.8mm-t6's probe file (that run's row: p25-sway-air-0.8mm, same reference
       # and window)
       - {name: p25-sway-air-wall-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
-         candidates: [of-6mm, of-4mm, sph-dp0.8mm-riemann-wall]}
+         candidates: [of-6mm, of-4mm, sph-dp0.8mm-riemann-wall, sph-dp0.8mm-riemann-wall-cs20]}
       - {name: p25-sway-air-0.8mm-early, reference: of-3mm, window_s: [4.5, 8.2],
          candidates: [of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
       # the walls read as itself by the air, both models, and the paper's model without density diffusion (their bases
@@ -360,7 +363,7 @@ campaigns:
       gpu-interior-mokos-x-5mm: [sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000]
       gpu-interior-air-0.8mm: [sph-dp0.8mm-riemann, sph-dp0.8mm-t6, sph-5mm-riemann-self]
       gpu-interior-air-self-5mm: [sph-5mm-mokos-x0-self, sph-5mm-mokos-x0-dd0]
-      gpu-interior-air-wall-0.8mm: [sph-dp0.8mm-riemann-wall]
+      gpu-interior-air-wall-0.8mm: [sph-dp0.8mm-riemann-wall, sph-dp0.8mm-riemann-wall-cs20]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
