@@ -234,11 +234,15 @@ class RunConfig:
     @classmethod
     def flat(cls, **options) -> "RunConfig":
         """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused.
-        ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them."""
+        ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them.
+        A ``coefh`` or ``coefsound`` given here or by the preset wins over Table 6's value for two phases
+        (:func:`explicit_over_table6`)."""
         from . import presets
 
         name = options.pop("preset", "paper")
-        return cls().replace(**presets.options(name), preset=name).replace(**options)
+        chosen = presets.options(name)
+        cfg = cls().replace(**chosen, preset=name).replace(**options)
+        return cfg.replace(**explicit_over_table6(set(chosen) | set(options)))
 
     def replace(self, **options) -> "RunConfig":
         """A copy with flat-named options changed."""
@@ -410,3 +414,18 @@ NBR_CPU = (0.3, 10)
 KIND_FLUID = 0
 KIND_BOUND = 1
 KIND_ASIDE = 2      # a stray fluid particle set aside (Numerics.stray): parked, in no list, frozen
+
+
+TABLE6_FIELDS = {"coefh": "coefh_two_phase", "coefsound": "coefsound_two_phase"}
+
+
+def explicit_over_table6(given) -> dict:
+    """Options that make a chosen coefh / coefsound hold with phases = 2 as well.
+
+    With phases = 2 the TwoPhase group's Table 6 values (coefh_two_phase 0.95, coefsound_two_phase 65;
+    Trimulyono et al. 2019, Table 6) replace the physics ones, which is right for the physics defaults
+    (Table 3) but would silently discard a value the user chose (``--coefsound 20 --phases 2``, ``--preset
+    fast --phases 2``). ``given``: the flat option names set by the user or a preset; for each of coefh and
+    coefsound given without its ``*_two_phase`` twin, that twin is set to None (keep the physics value)."""
+    return {twin: None for name, twin in TABLE6_FIELDS.items() if name in given and twin not in given}
+
