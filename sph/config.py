@@ -176,14 +176,15 @@ class TwoPhase:
     background_pressure: float | None = None
     """X of eq. 13, added to both phases' EOS [Pa] (None: 0 for both models; T19 gives none. mokos with
     rho_water g H_tank = 2056 Pa did not slosh at dp 5 mm, riemann's air blew up: docs/TWO_PHASE.md Sec. 6.5, 6.1)"""
-    air_wall_pressure: Literal["air", "wall", "self"] | None = None
+    air_wall_pressure: Literal["air", "wall", "self", "self-linear"] | None = None
     """pressure an air particle reads from a DBC wall particle: 'air' = air EOS at the wall's compression, 'wall' =
     the wall's own (water) pressure, 'self' = the air particle's own pressure and density carried to the wall
     particle by the hydrostatic head (pairwise Adami et al. 2012, doi:10.1016/j.jcp.2012.05.005, as in the
     Riemann-SPH wall of Zhang, Hu & Adams 2017, doi:10.1016/j.jcp.2017.02.016), and walls compressed by water only
     (None: 'wall' for both models. riemann at rest: 'wall' leaves the closed air at a spurious 20-24 Pa, 'self'
     0.5-1.4 Pa; but in the p25 sway 'self' raised its air gauge to 18 Pa at dp 5 mm ('wall' 2 Pa) and let air out
-    through the side wall at dp 0.8 mm (stopped at 8.26 s). mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s
+    through the side wall at dp 0.8 mm (stopped at 8.26 s). 'self-linear' = 'self' with the mirror's impedance
+    on approach and on recession alike (the linear acoustic Riemann state, no dissipation limiter). mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s
     of p25 sway at dp 5 mm, with 'wall' 0.05-0.09 m/s; docs/TWO_PHASE.md Sec. 1.5, 6.1, 6.3, 6.6)"""
     air_delta_interface: bool = False
     """drop delta-SPH for air particles with water neighbours, as for wall neighbours (DELTA_Dynamic): keeps the
@@ -376,8 +377,9 @@ class RunConfig:
                 raise ValueError("air_cohesion is a 'mokos' constant: the riemann model has no cohesion")
         if tp.rho_band_air is not None and not (0 < tp.rho_band_air < 1):
             raise ValueError(f"rho_band_air must be in (0, 1), got {tp.rho_band_air!r}")
-        if tp.air_wall_pressure not in (None, "air", "wall", "self"):
-            raise ValueError(f"air_wall_pressure must be 'air', 'wall' or 'self', got {tp.air_wall_pressure!r}")
+        if tp.air_wall_pressure not in (None, "air", "wall", "self", "self-linear"):
+            raise ValueError("air_wall_pressure must be 'air', 'wall', 'self' or 'self-linear', "
+                             f"got {tp.air_wall_pressure!r}")
         if tp.air_isolated not in ("auto", "abort", "count", "off"):
             raise ValueError(f"air_isolated must be 'auto', 'abort', 'count' or 'off', got {tp.air_isolated!r}")
         if not (math.isfinite(tp.air_isolated_phi) and 0 < tp.air_isolated_phi <= 1):

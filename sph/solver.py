@@ -335,7 +335,7 @@ def two_phase_params(prm: Params, cfg: RunConfig, case: Case, cohesion: float, c
     prm.rho_hi_air = band
     prm.dt_floor = nu.dt_collapse * nu.cfl * h / c_max
     wall = tp.air_wall_pressure if tp.air_wall_pressure is not None else "wall"
-    prm.air_wall_mode = {"air": 0, "wall": 1, "self": 2}[wall]
+    prm.air_wall_mode = {"air": 0, "wall": 1, "self": 2, "self-linear": 3}[wall]
     prm.air_delta_interface = 1 if tp.air_delta_interface else 0
     return prm
 

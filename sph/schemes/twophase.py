@@ -31,7 +31,8 @@ units (rho = rho_hat rho0_W). For a fluid particle a (k(a) its phase) and a neig
       P_seen = P_k(a)(rho_seen) (Params.air_wall_mode 0, docs Sec. 1.5), or, for air, the wall's own pressure
       P_W(rho_hat rho0_W) (mode 1, the riemann default: with mode 0 air at c_A = c_W crept down the DBC seam
       between wall and water, docs Sec. 6.1), or, for air, its own state (mode 2, 'self': rho_seen = rho_a,
-      P_seen = P_a + rho_a g . r_ba, self_wall_pressure; such walls are compressed by water only).
+      P_seen = P_a + rho_a g . r_ba, self_wall_pressure; such walls are compressed by water only; mode 3,
+      'self-linear': the same with the impedance term both ways).
   walls (B1): drho_w/dt = rho_w sum_{b fluid} V_b v_wb . grad_w W_wb (volume form: air compresses walls too); in
       mokos with air_wall_mode 1 each term weighted by K_k(b)/K_W (wall_weight: a wall gains the pressure b's own
       phase would, docs Sec. 6.3, change 1).
@@ -161,9 +162,12 @@ def self_wall_pressure(prm: Params, p_a: float, rho_a: float, c_a: float, r_ab: 
     u_w = 2 u_wall - u_a, dissipation limiter 1 on compression and 0 on expansion). Without that term the air next to
     the walls of p50-rest ran away within 0.4 s (docs/TWO_PHASE.md Sec. 6.6). mokos: a's full eq.-13 pressure, since
     walls enter the pair with their pressure as it stands (full_pressure). The contact is then as stiff as the air,
-    where 'wall' mode shows air a wall of the water's stiffness (K_W / K_A = 829 in riemann, Sec. 6.2)."""
+    where 'wall' mode shows air a wall of the water's stiffness (K_W / K_A = 829 in riemann, Sec. 6.2).
+    air_wall_mode 3 ('self-linear'): the impedance term on recession too (vn_ab > 0 lowers P_b), the linear
+    acoustic state without the limiter, so that a wall pushes an approaching particle back as much as it holds a
+    receding one (Sec. 6.8: does the one-sided term pump the closed air's pressure up in a long sway?)."""
     p = full_pressure(prm, p_a, rho_a, True) - rho_a * wp.dot(prm.gravity, r_ab)
-    if vn_ab < 0.0:
+    if vn_ab < 0.0 or prm.air_wall_mode == 3:
         p -= 2.0 * rho_a * c_a * vn_ab
     return p
 
@@ -192,7 +196,7 @@ def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSum
     out = s
     if not fluid_a:
         # wall a, fluid b (B1): volume form over both phases (rho_a is the wall's water-unit density)
-        if prm.air_wall_mode == 2 and P.mat[j] != WATER:
+        if prm.air_wall_mode >= 2 and P.mat[j] != WATER:
             return out               # 'self': the air reads no wall state, so it does not compress walls either
         mat_b = mats[P.mat[j]]
         drho_w = continuity_volume(rho_a, mat_b.mass / rho_b, v_a - v_b, r_ab * kernel_gradient_factor(prm, r2))
@@ -206,7 +210,7 @@ def _visit(prm: Params, mats: wp.array(dtype=Material), P: Particles, s: PairSum
         p_b = vpj[3]
         if phase_a != WATER and prm.air_wall_mode == 0:
             p_b = tait_pressure(rho_seen, mat_a)
-        if phase_a != WATER and prm.air_wall_mode == 2:
+        if phase_a != WATER and prm.air_wall_mode >= 2:
             rho_hat = rho_a / mat_a.rho0
             rho_seen = rho_a
             p_b = self_wall_pressure(prm, prs_a, rho_a, mat_a.c0, r_ab, wp.dot(v_a - v_b, r_ab) / wp.sqrt(r2))

@@ -306,6 +306,9 @@ campaigns:
       sph-5mm-mokos-x0-self: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, air_wall_pressure: self}}
       sph-5mm-mokos-x0-dd0:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: none}}
       sph-5mm-riemann-self:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
+      # 'self' walls with the mirror's impedance both ways (docs/TWO_PHASE.md Sec. 6.8): does the one-sided term pump
+      # the closed air's pressure up (18 Pa at 18 s with 'self', 2 Pa with 'wall')? A CPU run (~40 min on one core)
+      sph-5mm-riemann-self-linear: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self-linear}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
     comparisons:
@@ -341,6 +344,10 @@ campaigns:
       # with 'wall' walls: sph-5mm-riemann in p25-sway-air-5mm, sph-5mm-mokos-x0 in p25-sway-mokos-5mm)
       - {name: p25-sway-air-self-5mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [sph-5mm-riemann-self, sph-5mm-mokos-x0-self, sph-5mm-mokos-x0-dd0]}
+      # the three air-wall contacts of riemann at dp 5 mm (the 'wall' and 'self' rows: p25-sway-air-5mm and
+      # p25-sway-air-self-5mm, GPU runs of the same tree's modes 1 and 2)
+      - {name: p25-sway-air-self-linear-5mm, reference: of-3mm, window_s: [10.5, 18.0],
+         candidates: [of-6mm, of-4mm, sph-5mm-riemann-self-linear]}
       # the window that sph-mdbc still covers (its probe file, complete = 0, ends at 15.157 s): does mDBC remove the
       # wall layer? (a campaign that records divergences compares a stopped run over a window it covers)
       - {name: p25-sway-15s, reference: of-3mm, window_s: [10.5, 15.0],
@@ -364,6 +371,7 @@ campaigns:
       gpu-interior-air-0.8mm: [sph-dp0.8mm-riemann, sph-dp0.8mm-t6, sph-5mm-riemann-self]
       gpu-interior-air-self-5mm: [sph-5mm-mokos-x0-self, sph-5mm-mokos-x0-dd0]
       gpu-interior-air-wall-0.8mm: [sph-dp0.8mm-riemann-wall, sph-dp0.8mm-riemann-wall-cs20]
+      cpu-interior-air-self-linear-5mm: [sph-5mm-riemann-self-linear]
 
   fig11:
     description: "The paper's Fig. 11 on 2 CPU cores (about an hour): the free surface of the 25 % roll 8.66 deg 1.04 Hz at 11.0, 11.2 and 11.4 s of motion (16.0-16.4 s with the 5 s settle), single- and two-phase 2D SPH at dp 5 mm (coefsound 20) beside interFoam 4 mm, and P1/P2 over the 1.5 s before."
