@@ -166,15 +166,17 @@ def test_reduction_to_single_phase():
     assert s2.scheme_name == "twophase" and s1.scheme_name == "wcsph"
 
 
-def _box_rates(s, wall_rho_factor=1.0, air_speed=0.0):
+def _box_rates(s, wall_rho_factor=1.0, air_speed=0.0, air_vel=(0.0, 0.0, 0.0)):
     """Accelerations and density rates of the closed air-water box after one interaction pass, from its initial
-    state with the walls' densities scaled (a wall memory of water impacts) and random air velocities [m/s]."""
+    state with the walls' densities scaled (a wall memory of water impacts) and random air velocities [m/s] (plus a
+    uniform air velocity air_vel [m/s])."""
     kind, mat = s.state.kind.numpy(), s.state.mat.numpy()
     rho = s.state.rho.numpy().copy()
     rho[kind == 1] *= wall_rho_factor
     vel = np.zeros((s.n, 3), dtype=np.float32)
     air = (kind == 0) & (mat == 1)
     vel[air] = (air_speed * np.random.default_rng(7).normal(size=(int(air.sum()), 3))).astype(np.float32)
+    vel[air] += np.asarray(air_vel, dtype=np.float32)
     vel[:, 1] = 0.0
     s.state.rho.assign(rho.astype(np.float32))
     s.state.vel.assign(vel)
@@ -185,7 +187,7 @@ def _box_rates(s, wall_rho_factor=1.0, air_speed=0.0):
     return s.state.acc.numpy().copy(), s.state.drho.numpy().copy(), air, kind == 1
 
 
-@pytest.mark.parametrize("mode", ["self", "wall"])
+@pytest.mark.parametrize("mode", ["self", "self-linear", "wall"])
 def test_self_walls_show_air_its_own_state(mode):
     """'self' walls (docs Sec. 6.6): the air reads no wall state, so its accelerations do not change when the walls
     carry a memory of 5 % compression (with 'wall' walls they do: the cushion of Sec. 6.2), and air does not compress
@@ -198,6 +200,28 @@ def test_self_walls_show_air_its_own_state(mode):
     changed = np.abs(acc1[air] - acc0[air]).max() > 1e-3 * scale
     compressed = np.abs(drho[wall]).max() > 0.0
     assert changed == (mode == "wall") and compressed == (mode == "wall")
+
+
+def test_self_linear_walls_differ_from_self_on_recession_only():
+    """'self-linear' (self_wall_pressure, air_wall_mode 3) adds the mirror's impedance term -2 rho_a c_a vn on
+    recession too: with the air moving at +0.05 m/s (away from the left wall, towards the right one), air next to
+    the right wall and in the middle is pushed as with 'self', and air next to the left wall is pushed less to +x
+    (the receding wall shows it a lower pressure), by about 2 rho_a c_a |v| / (rho_a dp) per wall row."""
+    acc = {}
+    for mode in ("self", "self-linear"):
+        _, s = _two_phase_box(delta=0.0, air_wall_pressure=mode)
+        acc[mode], _, air, _ = _box_rates(s, air_vel=(0.05, 0.0, 0.0))
+    x, z = s.state.pos.numpy()[:, 0], s.state.pos.numpy()[:, 2]
+    d = acc["self-linear"][:, 0] - acc["self"][:, 0]
+    below_roof = air & (z < 0.1 - 2 * s.h)   # the roof's oblique pairs see both signs of vn (roof at z = 2a = 0.1 m)
+    near_left, near_right = below_roof & (x < -0.1 + 2 * s.h), below_roof & (x > 0.1 - 2 * s.h)
+    middle = below_roof & ~near_left & ~near_right
+    scale = np.abs(acc["self"][air]).max()
+    assert np.abs(d[near_right | middle]).max() <= 1e-6 * scale
+    # the term's scale: 2 rho c v / (rho dp) = 2 * 20.3 * 0.05 / 0.005 = 406 m/s^2 (measured: -91 m/s^2 on the first
+    # air column, the kernel weights of the wall rows included)
+    assert d[near_left].min() < -10.0 and d[near_left].max() <= 1e-6 * scale
+    assert middle.sum() > 0 and near_right.sum() > 0
 
 
 def test_initial_state_two_phase():
@@ -359,11 +383,11 @@ def rest_with_air():
     return _rest_with_air(air_delta_interface=True)
 
 
-@pytest.fixture(scope="module")
-def rest_with_air_self():
-    """The same case with the air reading walls as itself ('self', docs Sec. 6.6) and no air_delta_interface (whose
-    one-sided delta sum makes a cushion of its own, Sec. 6.2 item 2)."""
-    return _rest_with_air(air_wall_pressure="self")
+@pytest.fixture(scope="module", params=["self", "self-linear"])
+def rest_with_air_self(request):
+    """The same case with the air reading walls as itself ('self', docs Sec. 6.6; 'self-linear', Sec. 6.8) and no
+    air_delta_interface (whose one-sided delta sum makes a cushion of its own, Sec. 6.2 item 2)."""
+    return _rest_with_air(air_wall_pressure=request.param)
 
 
 def _rest_with_air(**opts):
