@@ -73,7 +73,8 @@ def profile(scene, dim, dp, lanes, device, steps, reps, coefh, boundary="dbc", s
     dev = s.device
     stage_us = s.profile(reps)         # the solver's public hook; the state moves a little, s is discarded after
     kernel_us = kernel_times(s, kernel_steps) if kernel_steps else {}
-    return dict(**device_memory(dev, s.n), scene=scene, dim=dim, dp_m=dp, coefh=coefh, boundary=boundary, lanes=s.lanes,
+    return dict(**device_memory(dev, s.n), scene=scene, dim=dim, dp_m=dp, coefh=cfg.resolved().physics.coefh,
+                boundary=boundary, lanes=s.lanes,
                 lane_sums=cfg.tuning.lane_sums, skin_h=s.skin_h,
                 nbr_layout="columns" if s.model.params.nbr_transposed else "rows", config_overrides=extra,
                 rebuild_every=s.rebuild_every, particles=s.n, fluid=s.n_fluid,
@@ -89,7 +90,7 @@ def main():
     ap.add_argument("--scene", default="p25-sway-1.08hz-6.52mm")
     ap.add_argument("--dim", type=int, default=2)
     ap.add_argument("--dp", type=float, default=0.8e-3)
-    ap.add_argument("--coefh", type=float, default=1.2)
+    ap.add_argument("--coefh", type=float, default=None, help="default: the config's (Table 3's 1.2; 0.95 with phases=2)")
     ap.add_argument("--lanes", default="1,4,8,16,32", help="lane widths to profile (4 is the CUDA default)")
     ap.add_argument("--device", default=None)
     ap.add_argument("--steps", type=int, default=2000)

@@ -35,7 +35,7 @@ def to_dataset(solver: Solver, complete: bool = True):
     import sloshing.probes
 
     t, p = solver.gauge_series()
-    c = solver.cfg
+    c = solver.cfg.resolved()      # the coefh / coefsound the run used (Table 6's with phases 2 unless given)
     two_phase_fields = set(c.field_group()) - {k for k, g in c.field_group().items() if g != "two_phase"}
     skip = {"dim", "dp", "end_time", "device", "progress", "check_every_s", "phases"}
     if solver.phases == 1:

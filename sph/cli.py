@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import tyro
 
-from .config import RunConfig, explicit_over_table6
+from .config import RunConfig
 
 USAGE = ("python -m sph run <scene> [flags]; python -m sph run --help lists the flags; "
          "python -m sph batch <batch.yaml> [--device D] [--quiet]")
@@ -169,10 +169,7 @@ def parse(argv) -> RunArgs:
     os.environ["COLUMNS"] = "400"           # tyro's box wide enough that its message is not wrapped
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(err):
-            args = tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf, default=default)
-        flags = {a.split("=", 1)[0][2:].replace("-", "_") for a in argv[1:] if a.startswith("--")}
-        args.config = args.config.replace(**explicit_over_table6(flags & set(RunConfig.field_group())))
-        return args
+            return tyro.cli(RunArgs, args=argv[1:], prog="python -m sph run", config=conf, default=default)
     except SystemExit as e:
         if e.code not in (0, None):
             print(f"sph: error: {_one_line(err.getvalue(), argv[1:])}", file=sys.stderr)

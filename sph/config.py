@@ -18,10 +18,12 @@ from typing import Literal
 class Physics:
     """Model equations and their constants (paper Sec. 2, Table 3)."""
 
-    coefh: float = 1.2
-    """h = coefh sqrt(dim) dp (paper eq. 8, Table 3) [-]"""
-    coefsound: float = 60.0
-    """c0 = coefsound sqrt(g d_swl) (paper eq. 12, Sec. 4) [-]"""
+    coefh: float | None = None
+    """h = coefh sqrt(dim) dp (paper eq. 8) [-] (None: Table 3's 1.2, or coefh_two_phase, Table 6's 0.95, with phases 2;
+    a value given here holds in both; RunConfig.resolved)"""
+    coefsound: float | None = None
+    """c0 = coefsound sqrt(g d_swl) (paper eq. 12, Sec. 4) [-] (None: Table 3's 60, or coefsound_two_phase, Table 6's 65,
+    with phases 2; a value given here holds in both)"""
     gamma: float = 7.0
     """Tait polytropic index (eq. 12) [-]"""
     sound_speed: float | None = None
@@ -155,7 +157,8 @@ class Control:
 class TwoPhase:
     """Air-water runs (issue #12, docs/TWO_PHASE.md): the paper's two-phase model (Table 6, eqs. 10-13; Mokos et
     al. 2015) or the cheap Riemann variant (Rezavand, Zhang & Hu 2020). Fluid densities from the scene (water,
-    air blocks). With phases = 2 the Table 6 values below replace coefh and coefsound; cfl (0.2), visc_alpha
+    air blocks). With phases = 2 the Table 6 values below stand for coefh and coefsound where those are not given
+    (RunConfig.resolved); cfl (0.2), visc_alpha
     (0.07) and delta (0.1, within a phase only) keep their fields."""
 
     phases: Literal[1, 2] = 1
@@ -164,9 +167,10 @@ class TwoPhase:
     """phases 2: 'mokos' = the paper's model (per-phase sound speed, air cohesion eq. 13), 'riemann' = one
     artificial sound speed for both phases and an acoustic Riemann interface (cheap: single-phase dt)"""
     coefh_two_phase: float | None = 0.95
-    """phases 2: h = coefh sqrt(dim) dp (eq. 8, Table 6) [-] (None: physics coefh)"""
+    """phases 2, where coefh is not given: h = coefh sqrt(dim) dp (eq. 8, Table 6) [-] (None: Table 3's 1.2)"""
     coefsound_two_phase: float | None = 65.0
-    """phases 2: water c_W = coefsound sqrt(g d) (eq. 12, Table 6) [-] (None: physics coefsound)"""
+    """phases 2, where coefsound is not given: water c_W = coefsound sqrt(g d) (eq. 12, Table 6) [-] (None: Table 3's
+    60)"""
     coefsound_air: float = 478.0
     """mokos: air c_A = coefsound_air sqrt(g d) (eq. 13, Table 6) [-]"""
     sound_speed_air: float | None = None
@@ -206,6 +210,8 @@ class TwoPhase:
 
 
 GROUPS = ("physics", "numerics", "gauges", "tuning", "control", "two_phase")
+TABLE3_COEFH = 1.2         # T19 Table 3: h = 1.2 sqrt(dim) dp
+TABLE3_COEFSOUND = 60.0    # T19 Table 3: c0 = 60 sqrt(g d_swl)
 
 
 @dataclass
@@ -236,14 +242,24 @@ class RunConfig:
     def flat(cls, **options) -> "RunConfig":
         """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused.
         ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them.
-        A ``coefh`` or ``coefsound`` given here or by the preset wins over Table 6's value for two phases
-        (:func:`explicit_over_table6`)."""
+        """
         from . import presets
 
         name = options.pop("preset", "paper")
-        chosen = presets.options(name)
-        cfg = cls().replace(**chosen, preset=name).replace(**options)
-        return cfg.replace(**explicit_over_table6(set(chosen) | set(options)))
+        return cls().replace(**presets.options(name), preset=name).replace(**options)
+
+    def resolved(self) -> "RunConfig":
+        """This config with the values a run uses where a field leaves the choice to the table (the one place that
+        owns it): coefh and coefsound None -> Table 3's 1.2 / 60 with one phase; with phases 2 the TwoPhase group's
+        coefh_two_phase / coefsound_two_phase (Table 6's 0.95 / 65; None there: Table 3's). A coefh or coefsound
+        given by the user or a preset is kept as it is for either phase count."""
+        ph, tp = self.physics, self.two_phase
+        two = tp.phases == 2
+        coefh = ph.coefh if ph.coefh is not None else (
+            tp.coefh_two_phase if two and tp.coefh_two_phase is not None else TABLE3_COEFH)
+        coefsound = ph.coefsound if ph.coefsound is not None else (
+            tp.coefsound_two_phase if two and tp.coefsound_two_phase is not None else TABLE3_COEFSOUND)
+        return self.replace(coefh=coefh, coefsound=coefsound)
 
     def replace(self, **options) -> "RunConfig":
         """A copy with flat-named options changed."""
@@ -278,8 +294,9 @@ class RunConfig:
         if self.dim not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {self.dim}")
         positive("dp", self.dp)
-        positive("coefh", ph.coefh)
-        positive("coefsound", ph.coefsound)
+        for name in ("coefh", "coefsound"):
+            if getattr(ph, name) is not None:
+                positive(name, getattr(ph, name))
         if not (math.isfinite(ph.gamma) and ph.gamma >= 1.0):
             raise ValueError(f"gamma must be >= 1 (polytropic index), got {ph.gamma}")
         if ph.sound_speed is not None:
@@ -390,7 +407,7 @@ class RunConfig:
     def fingerprint_fields(self) -> dict:
         """The options that change the answer (everything but run control and progress), for restart
         fingerprints. Device tuning is included: it changes the order of the neighbour sums."""
-        out = self.as_flat()
+        out = self.resolved().as_flat()    # a table value and the same value given explicitly give one answer
         for k in ("end_time", "device", "check_every_s", "progress", "preset",   # a preset's effect is in its values
                   "restart_file", "restart_every_s", "wall_limit_s",
                   "fuse_corrector"):     # the same arithmetic either way (tests/test_sph_fused.py)
@@ -416,18 +433,4 @@ NBR_CPU = (0.3, 10)
 KIND_FLUID = 0
 KIND_BOUND = 1
 KIND_ASIDE = 2      # a stray fluid particle set aside (Numerics.stray): parked, in no list, frozen
-
-
-TABLE6_FIELDS = {"coefh": "coefh_two_phase", "coefsound": "coefsound_two_phase"}
-
-
-def explicit_over_table6(given) -> dict:
-    """Options that make a chosen coefh / coefsound hold with phases = 2 as well.
-
-    With phases = 2 the TwoPhase group's Table 6 values (coefh_two_phase 0.95, coefsound_two_phase 65;
-    Trimulyono et al. 2019, Table 6) replace the physics ones, which is right for the physics defaults
-    (Table 3) but would silently discard a value the user chose (``--coefsound 20 --phases 2``, ``--preset
-    fast --phases 2``). ``given``: the flat option names set by the user or a preset; for each of coefh and
-    coefsound given without its ``*_two_phase`` twin, that twin is set to None (keep the physics value)."""
-    return {twin: None for name, twin in TABLE6_FIELDS.items() if name in given and twin not in given}
 

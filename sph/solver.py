@@ -81,20 +81,6 @@ def water(case: Case, cfg: RunConfig) -> MaterialSpec:
     return MaterialSpec("water", case.rho0, c0, ph.gamma)
 
 
-def effective_config(cfg: RunConfig) -> RunConfig:
-    """The config the set-up uses: with phases = 2 the Table 6 coefh and coefsound of the TwoPhase group
-    (coefh_two_phase, coefsound_two_phase; None keeps the physics values) replace the Table 3 ones."""
-    tp = cfg.two_phase
-    if tp.phases != 2:
-        return cfg
-    flat = {}
-    if tp.coefh_two_phase is not None:
-        flat["coefh"] = tp.coefh_two_phase
-    if tp.coefsound_two_phase is not None:
-        flat["coefsound"] = tp.coefsound_two_phase
-    return cfg.replace(**flat)
-
-
 def background_pressure(case: Case, cfg: RunConfig) -> float:
     """X of eq. 13 [Pa]: the TwoPhase value, else 0 for both models (T19 gives no value).
 
@@ -397,7 +383,7 @@ class Solver:
         self.two_phase_model = config.two_phase.two_phase if self.phases == 2 else None
         if self.phases == 2 and scheme == "wcsph":
             scheme = "twophase"
-        config = effective_config(config)     # Table 6 coefh/coefsound with phases = 2 (self.cfg stays as given)
+        config = config.resolved()     # coefh/coefsound: Table 3's, or Table 6's with phases = 2 (self.cfg as given)
         self.device = dev = resolve_device(config.control.device)
         check_resolution(case, config.dp)
         self.dim, self.dp_m = config.dim, config.dp

@@ -54,12 +54,11 @@ def test_unknown_preset_is_one_line_and_exit_2():
 @pytest.mark.parametrize("how", ["python", "cli"])
 def test_a_chosen_sound_speed_or_h_holds_with_two_phases(how):
     """With phases = 2, Table 6's coefh 0.95 / coefsound 65 replace the physics defaults (Table 3) only: a
-    coefsound or coefh that the user or a preset chose stays (it was silently replaced by 65 / 0.95 before)."""
-    from sph.solver import effective_config
-
+    coefsound or coefh that the user or a preset chose stays (it was silently replaced by 65 / 0.95 before), however
+    the config was made (flat, replace, the dataclasses, the CLI)."""
     def physics(*argv, **kw):
         cfg = parse(["run", "p50-rest", *argv]).config if how == "cli" else RunConfig.flat(**kw)
-        e = effective_config(cfg).physics
+        e = cfg.resolved().physics
         return e.coefh, e.coefsound
 
     if how == "cli":
@@ -67,14 +66,21 @@ def test_a_chosen_sound_speed_or_h_holds_with_two_phases(how):
         assert physics("--phases", "2", "--coefsound", "20") == (0.95, 20.0)
         assert physics("--phases=2", "--preset", "fast") == (0.95, 20.0)
         assert physics("--phases", "2", "--coefh=1.2") == (1.2, 65.0)
-        assert physics("--phases", "2", "--coefsound", "20", "--coefsound-two-phase", "40") == (0.95, 40.0)
+        assert physics("--phases", "2", "--coefsound-two-phase", "40") == (0.95, 40.0)
+        assert physics("--phases", "2", "--coefsound", "20", "--coefsound-two-phase", "40") == (0.95, 20.0)
         assert physics("--coefsound", "20") == (1.2, 20.0)
     else:
         assert physics(phases=2) == (0.95, 65.0)
         assert physics(phases=2, coefsound=20.0) == (0.95, 20.0)
         assert physics(phases=2, preset="fast") == (0.95, 20.0)
-        assert physics(phases=2, preset="fast", coefsound_two_phase=65.0) == (0.95, 65.0)
+        assert physics(phases=2, preset="fast", coefsound_two_phase=40.0) == (0.95, 20.0)   # the chosen value wins
         assert physics(phases=2, coefh=1.2) == (1.2, 65.0)
-        # a config's flat form reads back the same config (the twins are in it)
+        assert RunConfig().replace(coefsound=20.0, phases=2).resolved().physics.coefsound == 20.0
+        assert RunConfig.flat(phases=2).replace(coefsound=20.0).resolved().physics.coefsound == 20.0
+        assert physics(phases=2, coefh_two_phase=None, coefsound_two_phase=None) == (1.2, 60.0)
+        assert physics() == (1.2, 60.0)
+        # a config's flat form reads back the same config; a table value given explicitly is the same run
         cfg = RunConfig.flat(phases=2, coefsound=20.0)
         assert RunConfig.flat(**cfg.as_flat()) == cfg
+        assert RunConfig.flat(phases=2, coefsound=65.0).fingerprint_fields() == RunConfig.flat(phases=2).fingerprint_fields()
+        assert RunConfig.flat(coefh=1.2).fingerprint_fields() == RunConfig().fingerprint_fields()
