@@ -198,7 +198,7 @@ def run_batch(jobs: list[BatchJob], on_done: Callable[[BatchResult], None] | Non
                 continue
             while s.snapshot_due():              # free-surface snapshots (Solver.take_snapshot)
                 s.take_snapshot()
-            if progress:
+            if progress and s.cfg.control.progress:      # a run's own progress: false holds in a batch
                 last[i] = s.report_progress(t_sim[i], wall0[i] + _time.perf_counter() - t0, last[i], s.end_time,
                                             tag=f" [{results[i].job.name}]")
             if t_sim[i] >= s.end_time - 1e-12:      # poll has checked the error record up to here

@@ -153,7 +153,8 @@ def main_batch(args) -> int:
     progress = not args.quiet
     try:
         pairs = load_batch(args.file, device=args.device)
-        pairs = [(BatchJob(j.name, j.scene, j.config.replace(progress=progress), j.motion), o) for j, o in pairs]
+        if args.quiet:      # otherwise each run keeps its own progress option (a batch file's progress: false)
+            pairs = [(BatchJob(j.name, j.scene, j.config.replace(progress=False), j.motion), o) for j, o in pairs]
     except (InputError, ValueError) as e:
         print(f"sph: error: {_one_line(e)}", file=sys.stderr)
         return 2

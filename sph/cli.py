@@ -278,7 +278,8 @@ def main(argv=None) -> int:
     from .solver import SimulationError, WallLimitReached
 
     cfg = args.config
-    cfg = cfg.replace(progress=not args.quiet)
+    if args.quiet:
+        cfg = cfg.replace(progress=False)     # --no-progress alone keeps the start line and the summary
     device = cfg.control.device
     try:
         _check_numbers(cfg)

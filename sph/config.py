@@ -282,6 +282,7 @@ class RunConfig:
     def validate(self) -> None:
         """Raise ValueError (one line, naming the option) for a value no run can use."""
         self.validate_two_phase()
+        self.validate_modes()
         ph, nu, ga, tu, co = self.physics, self.numerics, self.gauges, self.tuning, self.control
         from . import presets
 
@@ -368,6 +369,25 @@ class RunConfig:
                 raise ValueError(f"rebuild must be 'auto', 'conditional' or an integer, got {nu.rebuild!r}") from None
             if k < 1:
                 raise ValueError("rebuild interval must be >= 1")
+
+    def validate_modes(self) -> None:
+        """Options that act only in a mode (two phases, one model, mDBC walls, shifting, the Verlet integrator) are
+        refused, one line naming the first, when set away from their default without that mode: a run that ignored
+        them would say in its probe file that it used them (``--two-phase mokos`` without ``--phases 2`` ran water
+        only)."""
+        default = RunConfig()
+        flat, base = self.as_flat(), default.as_flat()
+        changed = [k for k in flat if flat[k] != base[k]]
+        tp, ph, nu = self.two_phase, self.physics, self.numerics
+        needs = [("phases 2", tp.phases == 2, set(dataclasses.asdict(default.two_phase)) - {"phases"}),
+                 ("two_phase mokos", tp.two_phase == "mokos", {"coefsound_air", "air_cohesion_length"}),
+                 ("boundary mdbc", ph.boundary == "mdbc", {"mdbc_det_min", "mdbc_corrector", "mdbc_density_floor"}),
+                 ("shifting", ph.shifting, {"shift_coef", "shift_fs_threshold"}),
+                 ("integrator verlet", nu.integrator == "verlet", {"verlet_steps"})]
+        for mode, on, names in needs:
+            off = [k for k in changed if k in names]
+            if off and not on:
+                raise ValueError(f"{off[0]} acts only with {mode} (it would be ignored)")
 
     def validate_two_phase(self) -> None:
         """The TwoPhase group's checks (ValueError, one line naming the option); called by validate()."""

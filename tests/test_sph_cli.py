@@ -86,3 +86,17 @@ def test_cuda_list_defaults_resolve_per_dimension():
     s = sph.Solver(sph.box_case("box", 0.1, 0.06, 0.05, 0.04, length=0.04),
                    sph.RunConfig.flat(dim=3, dp=0.008, device="cpu", progress=False))
     assert (s.skin_h, s.fallback_rebuild_every) == NBR_CPU
+
+
+def test_no_progress_flag_is_kept(tmp_path, capsys):
+    """--no-progress (the config's progress option) drops the progress lines and keeps the start line and the
+    summary; it was overridden by the CLI (progress = not --quiet) before 2026-12-25."""
+    from sph import cli
+    from tests.cli_helpers import run_main
+
+    argv = ["run", "p25-rest", "--dp", "0.01", "--end-time", "0.01", "--device", "cpu", "--out", str(tmp_path / "p.nc")]
+    code, _, err = run_main(cli.main, argv + ["--no-progress"], capsys)
+    assert code == 0, err
+    assert "[sph] t =" not in err and "[sph] done" in err
+    code, _, err = run_main(cli.main, argv, capsys)
+    assert code == 0 and "[sph] t =" in err
