@@ -347,14 +347,34 @@ def wall_profile_table(comparison: dict, metrics: pd.DataFrame, paths: list[str]
     return pd.DataFrame(rows, columns=WALL_PROFILE_COLUMNS)
 
 
+SAME_CASE_ATTRS = ("fill_depth_m", "motion_kind", "motion_frequency_hz", "settle_s")
+
+
+def check_same_case(candidate: xr.Dataset, reference: xr.Dataset, names=("the candidate", "the reference")) -> None:
+    """ValueError (one line) when the two files record a different fill, motion or settle time (probe attributes
+    SAME_CASE_ATTRS, where both have them): their records are not of one case on one clock, and the candidate's
+    cycles would be cut with the reference's period."""
+    for k in SAME_CASE_ATTRS:
+        a, b = candidate.attrs.get(k), reference.attrs.get(k)
+        if a is None or b is None:
+            continue
+        same = (a == b) if isinstance(a, str) or isinstance(b, str) else bool(np.isclose(float(a), float(b)))
+        if not same:
+            raise ValueError(f"{names[0]} and {names[1]} are not the same case: {k} {a} against {b}")
+
+
 def compare_pair(candidate: xr.Dataset, reference: xr.Dataset, t_start: float, t_end: float, period: float | None,
-                 *, clip: bool = False, names: tuple[str, str] = ("the candidate", "the reference")) -> pd.DataFrame:
+                 *, clip: bool = False, names: tuple[str, str] = ("the candidate", "the reference"),
+                 same_case: bool = True) -> pd.DataFrame:
     """:func:`describe` of the candidate plus its RMSE against the reference, over one window.
 
     The window must lie inside both series (``sloshing.metrics.data_window``, which names the
     series that falls short) unless ``clip``, which cuts it to the span both cover; the window
-    used is in the columns ``t_start_s``, ``t_end_s``.
+    used is in the columns ``t_start_s``, ``t_end_s``. ``same_case``: refuse files of different cases
+    (:func:`check_same_case`).
     """
+    if same_case:
+        check_same_case(candidate, reference, names)
     period = metrics.check_period(period)
     t0, t1 = metrics.data_window({names[0]: candidate["time"].values, names[1]: reference["time"].values},
                                  t_start, t_end, clip=clip)

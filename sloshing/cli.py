@@ -380,6 +380,8 @@ def main(argv: list[str] | None = None) -> int:
     k.add_argument("--period", type=float, default=None, help="excitation period (s); default: the scene's")
     k.add_argument("--clip", action="store_true",
                    help="cut the window to the span both files cover (default: refuse a window outside the data)")
+    k.add_argument("--allow-different-cases", action="store_true",
+                   help="compare files whose fill, motion or settle time differ (default: refuse)")
     o = sub.add_parser("plot", help="pressure (and wave-probe) histories of probe files, overlaid")
     o.add_argument("files", nargs="+", help="probe NetCDF files (sloshing.probes contract)")
     o.add_argument("--out", required=True, help="figure (PNG)")
@@ -486,7 +488,8 @@ def main(argv: list[str] | None = None) -> int:
             cand, ref = probes.open(args.candidate), probes.open(args.reference)
             period = _period_or_scene(period, ref)
             df = campaign.compare_pair(cand, ref, args.t_start, args.t_end, period, clip=args.clip,
-                                       names=(args.candidate, args.reference))
+                                       names=(args.candidate, args.reference),
+                                       same_case=not args.allow_different_cases)
             t0, t1 = float(df["t_start_s"].iloc[0]), float(df["t_end_s"].iloc[0])
             clipped = (t0, t1) != (args.t_start, args.t_end)
             note = f" (asked [{args.t_start:g}, {args.t_end:g}] s, clipped to the data by --clip)" if clipped else ""

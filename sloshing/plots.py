@@ -84,9 +84,10 @@ def pressure_overlay(datasets: dict[str, xr.Dataset], path: str | Path, window_s
     if probes is None:
         probes = list(first["probe"].values)
     else:
-        missing = [pr for pr in probes if pr not in first["probe"].values]
-        if missing:
-            raise ValueError(f"no probe {', '.join(missing)} in the first file (it has {', '.join(map(str, first['probe'].values))})")
+        for n, ds in datasets.items():      # every file: a curve left out of a panel without a word misleads
+            missing = [pr for pr in probes if pr not in ds["probe"].values]
+            if missing:
+                raise ValueError(f"no probe {', '.join(missing)} in {n} (it has {', '.join(map(str, ds['probe'].values))})")
     waves = list(dict.fromkeys(str(w) for ds in datasets.values() if "elevation_m" in ds.data_vars
                                for w in ds["wave_probe"].values))
     rows = [("p", pr) for pr in probes] + [("eta", w) for w in waves]

@@ -29,10 +29,10 @@ HEADER = "time_s,x_m,z_m,theta_deg\n"
 GOOD_ROWS = "".join(f"{t:g},0,0,0\n" for t in np.arange(0, 2.001, 0.5))  # 0 .. 2 s, at rest
 
 
-def _probe_file(path, t_end, complete=True):
-    s = scene.load(SCENE)
+def _probe_file(path, t_end, complete=True, scene_name=None):
+    s = scene.load(scene_name or SCENE)
     t = np.arange(0.0, t_end + 5e-4, 1e-3)
-    p = np.stack([100 * np.sin(2 * np.pi * 1.08 * t)] * 3, axis=1)
+    p = np.stack([100 * np.sin(2 * np.pi * 1.08 * t)] * len(s.gauges), axis=1)
     ds = probes.make_dataset(t, p, s, solver="test", solver_version="0", dim=2, phases=1, resolution_m=1e-3,
                              n_elements=1, n_steps=t.size, wall_time_s=1.0, device="cpu",
                              **({} if complete else {"complete": 0}))
@@ -56,6 +56,8 @@ def _files(tmp_path):
     _probe_file(tmp_path / "ref.nc", 3.0)
     _probe_file(tmp_path / "short.nc", 1.5)
     _probe_file(tmp_path / "part.nc", 3.0, complete=False)
+    _probe_file(tmp_path / "p50.nc", 3.0, scene_name="p50-sway-1.34hz-6.52mm")
+    _probe_file(tmp_path / "int.nc", 3.0, scene_name="p25-sway-1.08hz-6.52mm-interior")   # P1 plus points inside
     (tmp_path / "junk.nc").write_text("not netcdf")
 
 
@@ -109,6 +111,10 @@ CASES = [
      2, "not a readable NetCDF", True),
     ("metrics-partial-file", lambda d: M + [f"{d}/part.nc", f"{d}/ref.nc", "--t-start", "1", "--t-end", "2"],
      2, "a partial result (complete = 0", False),
+    ("metrics-different-cases", lambda d: M + [f"{d}/p50.nc", f"{d}/ref.nc", "--t-start", "1", "--t-end", "2"],
+     2, "are not the same case: fill_depth_m 0.105 against 0.0525", False),
+    ("metrics-different-cases-allowed", lambda d: M + [f"{d}/p50.nc", f"{d}/ref.nc", "--t-start", "1", "--t-end", "2",
+                                                       "--allow-different-cases"], 0, "window used: [1, 2] s", False),
     # --- check: motion tables (#10 item 5)
     ("check-table-not-increasing", lambda d: ["check", _table(d, HEADER + "0,0,0,0\n1,0,0,0\n0.5,0,0,0\n2,0,0,0\n")],
      2, "data row 3: time is not strictly increasing", False),
@@ -174,6 +180,8 @@ CASES = [
     ("plot-window-reversed", lambda d: P + [f"{d}/ref.nc", "--window", "2", "1", "--out", f"{d}/fig.png"], 2,
      "the start must be before the end", False),
     ("plot-unknown-probe", lambda d: P + [f"{d}/ref.nc", "--probes", "P9", "--out", f"{d}/fig.png"], 2, "no probe P9", False),
+    ("plot-probe-missing-in-second-file", lambda d: P + [f"{d}/int.nc", f"{d}/ref.nc", "--probes", "P1", "P1_2mm",
+                                                       "--out", f"{d}/fig.png"], 2, "no probe P1_2mm in ", False),
     ("plot-partial-file", lambda d: P + [f"{d}/part.nc", "--out", f"{d}/fig.png"], 2, "a partial result", False),
     ("plot-out-directory", lambda d: P + [f"{d}/ref.nc", "--out", str(d)], 2, "must end in .png", False),
     # --- speed-error: the comparison CSVs of rule compare (a committed one: docs/results/reference)
