@@ -139,7 +139,10 @@ def _preset_default(args) -> RunArgs:
             name = args[k + 1]
         elif a.startswith("--preset="):
             name = a.split("=", 1)[1]
-    return RunArgs(scene=tyro.MISSING, config=RunConfig.flat(preset=name))
+    cfg = RunConfig.flat(preset=name)
+    if any(a == "--sound-speed" or a.startswith("--sound-speed=") for a in args):
+        cfg = cfg.replace(coefsound=None)      # an explicit sound speed wins over the preset's coefsound
+    return RunArgs(scene=tyro.MISSING, config=cfg)
 
 
 def parse(argv) -> RunArgs:
@@ -295,6 +298,9 @@ def main(argv=None) -> int:
         cpu = device == "cpu"
         with _native_stderr(lambda line: line.strip() and not (cpu and line.startswith(_NO_DRIVER))):
             solver = api.make_solver(scene, cfg)
+        if not args.quiet and scene.motion.kind != "rest" and solver.end_time <= scene.settle_s:
+            print(f"[sph] note: the run ends at {solver.end_time:g} s, within the scene's {scene.settle_s:g} s settle: "
+                  "the tank does not move in it", file=sys.stderr, flush=True)
         if not args.quiet:
             steps = int(solver.end_time / solver.dt_nominal) + 1
             print(f"[sph] {scene.name}: {solver.n} particles ({solver.n_fluid} fluid), dt <= {solver.dt_nominal:.3g} s,"

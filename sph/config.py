@@ -246,7 +246,10 @@ class RunConfig:
         from . import presets
 
         name = options.pop("preset", "paper")
-        return cls().replace(**presets.options(name), preset=name).replace(**options)
+        chosen = presets.options(name)
+        if options.get("sound_speed") is not None:
+            chosen.pop("coefsound", None)      # an explicit sound speed wins over a preset's coefsound
+        return cls().replace(**chosen, preset=name).replace(**options)
 
     def resolved(self) -> "RunConfig":
         """This config with the values a run uses where a field leaves the choice to the table (the one place that
@@ -302,6 +305,9 @@ class RunConfig:
             raise ValueError(f"gamma must be >= 1 (polytropic index), got {ph.gamma}")
         if ph.sound_speed is not None:
             positive("sound_speed", ph.sound_speed)
+            if ph.coefsound is not None:   # both set the water's c0; sound_speed used to win without a word
+                raise ValueError(f"sound_speed ({ph.sound_speed:g} m/s) and coefsound ({ph.coefsound:g}) both set the "
+                                 "water's sound speed: give one")
         for name in ("visc_alpha", "delta", "shift_coef"):
             v = getattr(ph, name)
             if not (math.isfinite(v) and v >= 0):

@@ -176,6 +176,9 @@ CASES = [
      "--verlet-steps acts only with --integrator verlet", NEW),
     ("two-phase-model-with-phases-2", lambda d: R(d, "--phases", "2", "--two-phase", "mokos", "--end-time", "0.0005"),
      0, "wrote", NEW),
+    ("sound-speed-and-coefsound", lambda d: R(d, "--sound-speed", "50", "--coefsound", "20"), 2,
+     "--sound-speed (50 m/s) and --coefsound (20) both set the water's sound speed: give one", NEW),
+    ("sound-speed-over-a-preset", lambda d: R(d, "--preset", "fast", "--sound-speed", "50"), 0, "wrote", NEW),
     # --- the command line itself
     ("unknown-flag", lambda d: R(d, "--bogus"), 2, "unknown option(s) --bogus", NEW),
     ("misspelt-flag", lambda d: R(d, "--coefsond", "30"), 2, "did you mean --coefsound?", NEW),

@@ -100,3 +100,17 @@ def test_no_progress_flag_is_kept(tmp_path, capsys):
     assert "[sph] t =" not in err and "[sph] done" in err
     code, _, err = run_main(cli.main, argv, capsys)
     assert code == 0 and "[sph] t =" in err
+
+
+def test_a_run_inside_the_settle_says_so(tmp_path, capsys):
+    """A moving scene run to an end time within its settle (the tank at rest throughout) gets a note, since its
+    probe file still names the motion."""
+    from sph import cli
+    from tests.cli_helpers import run_main
+
+    argv = ["run", "p25-sway-1.08hz-6.52mm", "--dp", "0.01", "--end-time", "0.01", "--device", "cpu",
+            "--out", str(tmp_path / "p.nc")]
+    code, _, err = run_main(cli.main, argv, capsys)
+    assert code == 0 and "within the scene's 5 s settle: the tank does not move in it" in err
+    code, _, err = run_main(cli.main, ["run", "p25-rest", *argv[2:]], capsys)
+    assert code == 0 and "does not move" not in err
