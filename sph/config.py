@@ -188,7 +188,8 @@ class TwoPhase:
     (None: 'wall' for both models. riemann at rest: 'wall' leaves the closed air at a spurious 20-24 Pa, 'self'
     0.5-1.4 Pa; but in the p25 sway 'self' raised its air gauge to 18 Pa at dp 5 mm ('wall' 2 Pa) and let air out
     through the side wall at dp 0.8 mm (stopped at 8.26 s). 'self-linear' = 'self' with the mirror's impedance
-    on approach and on recession alike (the linear acoustic Riemann state, no dissipation limiter). mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s
+    on approach and on recession alike (the linear acoustic Riemann state, no dissipation limiter; its air gauge still
+    climbed, to 15.7 Pa over 10.5-18 s, and its interface strayed 1.19 dp at rest: Sec. 6.8). mokos: with 'air' its water reached 0.3-1.0 m/s in 0.2 s
     of p25 sway at dp 5 mm, with 'wall' 0.05-0.09 m/s; docs/TWO_PHASE.md Sec. 1.5, 6.1, 6.3, 6.6)"""
     air_delta_interface: bool = False
     """drop delta-SPH for air particles with water neighbours, as for wall neighbours (DELTA_Dynamic): keeps the

@@ -165,7 +165,8 @@ def self_wall_pressure(prm: Params, p_a: float, rho_a: float, c_a: float, r_ab: 
     where 'wall' mode shows air a wall of the water's stiffness (K_W / K_A = 829 in riemann, Sec. 6.2).
     air_wall_mode 3 ('self-linear'): the impedance term on recession too (vn_ab > 0 lowers P_b), the linear
     acoustic state without the limiter, so that a wall pushes an approaching particle back as much as it holds a
-    receding one (Sec. 6.8: does the one-sided term pump the closed air's pressure up in a long sway?)."""
+    receding one. It does not stop the closed air's pressure from climbing in a long sway (docs/TWO_PHASE.md
+    Sec. 6.8: P2 15.7 Pa over 10.5-18 s of the p25 sway at dp 5 mm, 'self' 18.0, 'wall' 2.0)."""
     p = full_pressure(prm, p_a, rho_a, True) - rho_a * wp.dot(prm.gravity, r_ab)
     if vn_ab < 0.0 or prm.air_wall_mode == 3:
         p -= 2.0 * rho_a * c_a * vn_ab

@@ -307,7 +307,8 @@ campaigns:
       sph-5mm-mokos-x0-dd0:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: mokos, background_pressure: 0.0, density_diffusion: none}}
       sph-5mm-riemann-self:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       # 'self' walls with the mirror's impedance both ways (docs/TWO_PHASE.md Sec. 6.8): does the one-sided term pump
-      # the closed air's pressure up (18 Pa at 18 s with 'self', 2 Pa with 'wall')? A CPU run (~40 min on one core)
+      # the closed air's pressure up (18 Pa over 10.5-18 s with 'self', 2 Pa with 'wall')? A CPU run (51 min on the
+      # shared 2-core box, 2026-12-25): no, 15.7 Pa (docs/results/two-phase-5mm, fourth part)
       sph-5mm-riemann-self-linear: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.005, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self-linear}}
       sph-dp0.8mm:  {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5}
       sph-dp0.8mm-accurate: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefsound: 20, visc_alpha: 0.01, density_diffusion: fourtakas}}
