@@ -242,8 +242,7 @@ class RunConfig:
     @classmethod
     def flat(cls, **options) -> "RunConfig":
         """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused.
-        ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them.
-        """
+        ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them."""
         from . import presets
 
         name = options.pop("preset", "paper")
@@ -263,6 +262,8 @@ class RunConfig:
             tp.coefh_two_phase if two and tp.coefh_two_phase is not None else TABLE3_COEFH)
         coefsound = ph.coefsound if ph.coefsound is not None else (
             tp.coefsound_two_phase if two and tp.coefsound_two_phase is not None else TABLE3_COEFSOUND)
+        if ph.sound_speed is not None:
+            coefsound = ph.coefsound       # c0 is given in m/s: no coefsound stands for it
         return self.replace(coefh=coefh, coefsound=coefsound)
 
     def replace(self, **options) -> "RunConfig":
