@@ -298,6 +298,11 @@ def main(argv=None) -> int:
         cpu = device == "cpu"
         with _native_stderr(lambda line: line.strip() and not (cpu and line.startswith(_NO_DRIVER))):
             solver = api.make_solver(scene, cfg)
+        cuda_only = [k for k in ("steps_per_graph", "fallback_rebuild_every", "skin_overrun")
+                     if cfg.as_flat()[k] != RunConfig().as_flat()[k]]
+        if not args.quiet and cuda_only and not solver.device.is_cuda:   # CUDA graphs and their fixed-interval lists
+            print(f"[sph] note: {', '.join('--' + k.replace('_', '-') for k in cuda_only)} act on CUDA only (not on "
+                  f"{solver.device})", file=sys.stderr, flush=True)
         if not args.quiet and scene.motion.kind != "rest" and solver.end_time <= scene.settle_s:
             print(f"[sph] note: the run ends at {solver.end_time:g} s, within the scene's {scene.settle_s:g} s settle: "
                   "the tank does not move in it", file=sys.stderr, flush=True)

@@ -114,3 +114,17 @@ def test_a_run_inside_the_settle_says_so(tmp_path, capsys):
     assert code == 0 and "within the scene's 5 s settle: the tank does not move in it" in err
     code, _, err = run_main(cli.main, ["run", "p25-rest", *argv[2:]], capsys)
     assert code == 0 and "does not move" not in err
+
+
+def test_cuda_only_options_on_the_cpu_get_a_note(tmp_path, capsys):
+    """CUDA graph options (steps per graph, the fixed rebuild interval, the skin-overrun policy) do nothing on the
+    CPU, whose lists are rebuilt adaptively; a run given them there says so."""
+    from sph import cli
+    from tests.cli_helpers import run_main
+
+    argv = ["run", "p25-rest", "--dp", "0.01", "--end-time", "0.01", "--device", "cpu", "--out", str(tmp_path / "p.nc")]
+    code, _, err = run_main(cli.main, argv + ["--steps-per-graph", "7", "--skin-overrun", "abort"], capsys)
+    assert code == 0 and "--steps-per-graph, --skin-overrun act on CUDA only (not on cpu)" in err
+    code, _, err = run_main(cli.main, argv, capsys)
+    assert code == 0 and "CUDA only" not in err
+
