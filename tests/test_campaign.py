@@ -164,11 +164,14 @@ def test_prepare_run_writes_both_and_refuses_bad_targets(tmp_path):
 
 
 def _write_column(path, ratio, solver="openfoam", column_m=0.02):
-    """A run whose P1 reads ``ratio`` rho g column under a steady column ``column_m`` at W2 (its wave probe)."""
+    """A run whose P1 reads ``ratio`` rho g column under a steady column ``column_m`` at W2 (its wave probe; NaN
+    column_m: wave probes that never read)."""
     s = scene.load(SCENE)
     t = np.arange(0.0, 4.0 + 5e-4, 1e-3)
     z1 = s.gauge("P1").z_m
     e = np.stack([np.zeros(t.size), np.full(t.size, column_m - (s.fill_depth_m - z1))], axis=1)
+    if np.isnan(column_m):
+        e[:] = np.nan
     total = np.zeros((t.size, 3))
     total[:, 0] = ratio * s.water.density_kg_m3 * s.gravity_m_s2 * column_m
     ds = probes.make_dataset(t, None, s, total_pressure_pa=total, elevation=e, solver=solver, solver_version="0",
@@ -246,12 +249,15 @@ def test_column_cli_writes_table_and_figure_and_refuses_bad_input(tmp_path, caps
 
     ref, low = _write_column(tmp_path / "ref.nc", 1.0), _write_column(tmp_path / "low.nc", 0.6, solver="sph")
     bare = _write(tmp_path / "bare.nc", 100.0)
+    blind = _write_column(tmp_path / "blind.nc", 1.0, solver="sph", column_m=np.nan)
     out = tmp_path / "c.png"
-    assert cli.main(["column", ref, low, bare, "--window", "1", "3", "--out", str(out)]) == 0
-    assert "left out (no wave probes or no gauge P1): bare" in capsys.readouterr().out
+    assert cli.main(["column", ref, low, bare, blind, "--window", "1", "3", "--out", str(out)]) == 0
+    assert ("left out (no wave probes, no gauge P1 or no column reading in the window): bare, blind"
+            in capsys.readouterr().out)
     t = pd.read_csv(tmp_path / "c.csv")
     assert t[t.column_lo_m == 0.020].set_index("run").loc["low", "ratio"] == pytest.approx(0.6)
-    for argv, msg in (([bare, ref], "the reference"), ([ref, low, "--names", "a"], "--names"),
+    for argv, msg in (([bare, ref], "the reference"), ([blind, ref], "no column reading in the window"),
+                      ([ref, low, "--names", "a"], "--names"),
                       ([ref, low, "--out", str(tmp_path / "x.svg")], "PNG")):
         if "--out" not in argv:
             argv = [*argv, "--out", str(tmp_path / "bad.png")]
