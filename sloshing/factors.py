@@ -55,8 +55,8 @@ def artificial_viscosity_m2_s(attrs: dict) -> float:
         return float("nan")
     return a * h * c / (2.0 * (d + 2.0))
 
-# options that mean "the same as the base's own value" when null (sph RunConfig: the two-phase overrides
-# fall back to the physics coefh / coefsound): shown only if not null
+# options that mean "the same as the base's own value" when null (sph RunConfig: the two-phase table values
+# fall back to Table 3's coefh / coefsound, as one phase's): shown only if not null
 _NULL_MEANS_BASE = ("coefh_two_phase", "coefsound_two_phase")
 
 
