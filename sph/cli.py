@@ -139,9 +139,14 @@ def _preset_default(args) -> RunArgs:
             name = args[k + 1]
         elif a.startswith("--preset="):
             name = a.split("=", 1)[1]
+    def given(flag):
+        return any(a == flag or a.startswith(flag + "=") for a in args)
+
     cfg = RunConfig.flat(preset=name)
-    if any(a == "--sound-speed" or a.startswith("--sound-speed=") for a in args):
-        cfg = cfg.replace(coefsound=None)      # an explicit sound speed wins over the preset's coefsound
+    if given("--sound-speed") or given("--coefsound-two-phase"):
+        cfg = cfg.replace(coefsound=None)      # an explicit (two-phase) sound speed wins over the preset's coefsound
+    if given("--coefh-two-phase"):
+        cfg = cfg.replace(coefh=None)
     return RunArgs(scene=tyro.MISSING, config=cfg)
 
 

@@ -249,13 +249,17 @@ class RunConfig:
         chosen = presets.options(name)
         if options.get("sound_speed") is not None:
             chosen.pop("coefsound", None)      # an explicit sound speed wins over a preset's coefsound
+        for field, twin in (("coefh", "coefh_two_phase"), ("coefsound", "coefsound_two_phase")):
+            if options.get(twin) is not None:
+                chosen.pop(field, None)        # and an explicit two-phase value over the preset's one-phase value
         return cls().replace(**chosen, preset=name).replace(**options)
 
     def resolved(self) -> "RunConfig":
         """This config with the values a run uses where a field leaves the choice to the table (the one place that
         owns it): coefh and coefsound None -> Table 3's 1.2 / 60 with one phase; with phases 2 the TwoPhase group's
         coefh_two_phase / coefsound_two_phase (Table 6's 0.95 / 65; None there: Table 3's). A coefh or coefsound
-        given by the user or a preset is kept as it is for either phase count."""
+        given by the user or a preset is kept as it is for either phase count (over a twin given as well; a preset's
+        yields to a twin given explicitly, RunConfig.flat)."""
         ph, tp = self.physics, self.two_phase
         two = tp.phases == 2
         coefh = ph.coefh if ph.coefh is not None else (

@@ -1013,11 +1013,30 @@ class Solver:
             out["case.rho_air"] = float(c.rho_air)
         for k, v in self.cfg.fingerprint_fields().items():
             out[f"config.{k}"] = v if isinstance(v, (int, float, str, bool)) or v is None else str(v)
+        out["config.table_values"] = "resolved"     # coefh / coefsound as the run used them (RunConfig.resolved)
         return out
+
+    @staticmethod
+    def fingerprint_as_resolved(theirs: dict) -> dict:
+        """A fingerprint written before RunConfig.resolved (2026-12-25, no "config.table_values") in its terms: there
+        coefh / coefsound were the fields as given, and the run used coefh_two_phase / coefsound_two_phase instead
+        with phases 2 where those were set, and no coefsound where sound_speed was given."""
+        if "config.table_values" in theirs:
+            return theirs
+        t = dict(theirs, **{"config.table_values": "resolved"})
+        if t.get("config.phases") == 2:
+            for name, twin in (("coefh", "coefh_two_phase"), ("coefsound", "coefsound_two_phase")):
+                if t.get(f"config.{twin}") is not None:
+                    t[f"config.{name}"] = t[f"config.{twin}"]
+        if t.get("config.sound_speed") is not None:
+            t["config.coefsound"] = None
+        return t
 
     def fingerprint_differs(self, theirs: dict) -> str | None:
         """The first field (sorted by name) in which another run's fingerprint differs from this one's, as
-        "name = theirs there, mine here"; None when they are the same run."""
+        "name = theirs there, mine here"; None when they are the same run. An older file's fingerprint is read
+        in today's terms first (fingerprint_as_resolved)."""
+        theirs = self.fingerprint_as_resolved(theirs)
         mine = self.fingerprint()
         for k in sorted(set(mine) | set(theirs)):
             if mine.get(k) != theirs.get(k):

@@ -74,3 +74,36 @@ def test_foreign_file_is_refused(tmp_path):
     np.savez(bad, pos=np.zeros(3))
     with pytest.raises(InputError, match="not a restart file"):
         _solver().load_checkpoint(str(bad))
+
+
+def _box_two_phase(**kw):
+    a = 0.05
+    case = sph.box_case("box2", width=4 * a, height=2 * a, fluid_width=4 * a, fluid_height=a)
+    opts = dict(dim=2, dp=a / 10, device="cpu", progress=False, sort_every=0, phases=2)
+    opts.update(kw)
+    return sph.Solver(case, sph.RunConfig.flat(**opts))
+
+
+def _as_written_before_resolved(fp: dict, coefh=1.2, coefsound=60.0) -> dict:
+    """A fingerprint as files before 2026-12-25 hold it: coefh / coefsound as given (the defaults 1.2 / 60 unless
+    set), no "config.table_values"."""
+    old = {k: v for k, v in fp.items() if k != "config.table_values"}
+    old.update({"config.coefh": coefh, "config.coefsound": coefsound})
+    return old
+
+
+def test_restart_files_written_before_resolved_values_still_match():
+    """Restart fingerprints hold the coefh / coefsound a run used (RunConfig.resolved); files written before hold the
+    fields as given, which for phases 2 meant Table 6's twins were used (a review of 2026-12-25 found such files
+    refused: "config.coefh = 1.2 there, 0.95 here"). They are read in today's terms, so the same run still matches,
+    and a run that truly used other values still differs."""
+    s = _box_two_phase()
+    assert s.fingerprint_differs(_as_written_before_resolved(s.fingerprint())) is None
+    # before, '--coefsound 20 --phases 2' ran Table 6's 65: such a file is not today's coefsound-20 run
+    s20 = _box_two_phase(coefsound=20.0)
+    assert "config.coefsound = 65.0 there, 20.0 here" in s20.fingerprint_differs(
+        _as_written_before_resolved(s20.fingerprint(), coefsound=20.0))
+    one = _solver()       # one phase, coefsound 20 given: as before
+    assert one.fingerprint_differs(_as_written_before_resolved(one.fingerprint(), coefsound=20.0)) is None
+    given_c = _solver(coefsound=None, sound_speed=20.0)     # c0 in m/s: the old files held coefsound 60 beside it
+    assert given_c.fingerprint_differs(_as_written_before_resolved(given_c.fingerprint())) is None

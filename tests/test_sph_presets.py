@@ -68,12 +68,15 @@ def test_a_chosen_sound_speed_or_h_holds_with_two_phases(how):
         assert physics("--phases", "2", "--coefh=1.2") == (1.2, 65.0)
         assert physics("--phases", "2", "--coefsound-two-phase", "40") == (0.95, 40.0)
         assert physics("--phases", "2", "--coefsound", "20", "--coefsound-two-phase", "40") == (0.95, 20.0)
+        assert physics("--phases", "2", "--preset", "fast", "--coefsound-two-phase", "40") == (0.95, 40.0)
         assert physics("--coefsound", "20") == (1.2, 20.0)
     else:
         assert physics(phases=2) == (0.95, 65.0)
         assert physics(phases=2, coefsound=20.0) == (0.95, 20.0)
         assert physics(phases=2, preset="fast") == (0.95, 20.0)
-        assert physics(phases=2, preset="fast", coefsound_two_phase=40.0) == (0.95, 20.0)   # the chosen value wins
+        # an explicit two-phase value wins over a preset's one-phase value, and an explicit coefsound over both
+        assert physics(phases=2, preset="fast", coefsound_two_phase=40.0) == (0.95, 40.0)
+        assert physics(phases=2, coefsound=20.0, coefsound_two_phase=40.0) == (0.95, 20.0)
         assert physics(phases=2, coefh=1.2) == (1.2, 65.0)
         assert RunConfig().replace(coefsound=20.0, phases=2).resolved().physics.coefsound == 20.0
         assert RunConfig.flat(phases=2).replace(coefsound=20.0).resolved().physics.coefsound == 20.0
