@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 
 import tyro
 
-from .config import RunConfig
+from .config import RunConfig, preset_options
 
 USAGE = ("python -m sph run <scene> [flags]; python -m sph run --help lists the flags; "
          "python -m sph batch <batch.yaml> [--device D] [--quiet]")
@@ -139,14 +139,8 @@ def _preset_default(args) -> RunArgs:
             name = args[k + 1]
         elif a.startswith("--preset="):
             name = a.split("=", 1)[1]
-    def given(flag):
-        return any(a == flag or a.startswith(flag + "=") for a in args)
-
-    cfg = RunConfig.flat(preset=name)
-    if given("--sound-speed") or given("--coefsound-two-phase"):
-        cfg = cfg.replace(coefsound=None)      # an explicit (two-phase) sound speed wins over the preset's coefsound
-    if given("--coefh-two-phase"):
-        cfg = cfg.replace(coefh=None)
+    given = {a.split("=", 1)[0][2:].replace("-", "_") for a in args if a.startswith("--")}
+    cfg = RunConfig().replace(**preset_options(name, given), preset=name)   # what yields to a given flag, as flat()
     return RunArgs(scene=tyro.MISSING, config=cfg)
 
 
@@ -303,8 +297,8 @@ def main(argv=None) -> int:
         cpu = device == "cpu"
         with _native_stderr(lambda line: line.strip() and not (cpu and line.startswith(_NO_DRIVER))):
             solver = api.make_solver(scene, cfg)
-        cuda_only = [k for k in ("steps_per_graph", "fallback_rebuild_every", "skin_overrun")
-                     if cfg.as_flat()[k] != RunConfig().as_flat()[k]]
+        changed = cfg.changed_from_default()
+        cuda_only = [k for k in ("steps_per_graph", "fallback_rebuild_every", "skin_overrun") if k in changed]
         if not args.quiet and cuda_only and not solver.device.is_cuda:   # CUDA graphs and their fixed-interval lists
             print(f"[sph] note: {', '.join('--' + k.replace('_', '-') for k in cuda_only)} act on CUDA only (not on "
                   f"{solver.device})", file=sys.stderr, flush=True)

@@ -215,6 +215,17 @@ TABLE3_COEFH = 1.2         # T19 Table 3: h = 1.2 sqrt(dim) dp
 TABLE3_COEFSOUND = 60.0    # T19 Table 3: c0 = 60 sqrt(g d_swl)
 
 
+def preset_options(name: str, given) -> dict:
+    """Preset ``name``'s options (sph/presets.py) less those that yield to options the user gives (``given``: flat
+    names): a preset's coefsound to an explicit sound_speed, and its coefh / coefsound to an explicit two-phase
+    value (coefh_two_phase / coefsound_two_phase). Used by RunConfig.flat and the CLI's preset defaults."""
+    from . import presets
+
+    chosen = presets.options(name)
+    yields_to = {"coefsound": ("sound_speed", "coefsound_two_phase"), "coefh": ("coefh_two_phase",)}
+    return {k: v for k, v in chosen.items() if not set(yields_to.get(k, ())) & set(given)}
+
+
 @dataclass
 class RunConfig:
     """All solver options. Units: SI (m, s, kg/m^3, Pa)."""
@@ -243,16 +254,14 @@ class RunConfig:
     def flat(cls, **options) -> "RunConfig":
         """A config from flat option names (``coefsound=20, device='cpu'``); unknown names are refused.
         ``preset=<name>`` starts from that preset's options (sph/presets.py); the other options win over them."""
-        from . import presets
-
         name = options.pop("preset", "paper")
-        chosen = presets.options(name)
-        if options.get("sound_speed") is not None:
-            chosen.pop("coefsound", None)      # an explicit sound speed wins over a preset's coefsound
-        for field, twin in (("coefh", "coefh_two_phase"), ("coefsound", "coefsound_two_phase")):
-            if options.get(twin) is not None:
-                chosen.pop(field, None)        # and an explicit two-phase value over the preset's one-phase value
-        return cls().replace(**chosen, preset=name).replace(**options)
+        given = {k for k, v in options.items() if v is not None}
+        return cls().replace(**preset_options(name, given), preset=name).replace(**options)
+
+    def changed_from_default(self) -> list[str]:
+        """The flat option names whose value differs from RunConfig()'s, in as_flat order."""
+        flat, base = self.as_flat(), RunConfig().as_flat()
+        return [k for k in flat if flat[k] != base[k]]
 
     def resolved(self) -> "RunConfig":
         """This config with the values a run uses where a field leaves the choice to the table (the one place that
@@ -387,11 +396,9 @@ class RunConfig:
         refused, one line naming the first, when set away from their default without that mode: a run that ignored
         them would say in its probe file that it used them (``--two-phase mokos`` without ``--phases 2`` ran water
         only)."""
-        default = RunConfig()
-        flat, base = self.as_flat(), default.as_flat()
-        changed = [k for k in flat if flat[k] != base[k]]
+        changed = self.changed_from_default()
         tp, ph, nu = self.two_phase, self.physics, self.numerics
-        needs = [("phases 2", tp.phases == 2, set(dataclasses.asdict(default.two_phase)) - {"phases"}),
+        needs = [("phases 2", tp.phases == 2, set(dataclasses.asdict(TwoPhase())) - {"phases"}),
                  ("two_phase mokos", tp.two_phase == "mokos", {"coefsound_air", "air_cohesion_length"}),
                  ("boundary mdbc", ph.boundary == "mdbc", {"mdbc_det_min", "mdbc_corrector", "mdbc_density_floor"}),
                  ("shifting", ph.shifting, {"shift_coef", "shift_fs_threshold"}),
@@ -465,4 +472,3 @@ NBR_CPU = (0.3, 10)
 KIND_FLUID = 0
 KIND_BOUND = 1
 KIND_ASIDE = 2      # a stray fluid particle set aside (Numerics.stray): parked, in no list, frozen
-
