@@ -294,7 +294,7 @@ campaigns:
       sph-dp0.8mm-t6:      {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {coefh: 0.95, coefsound: 65}}
       # made (2026-12-25, tree 90176e1) while 'self' walls were riemann's default: air left through the left wall from
       # 4.35 s on and the run stopped at 8.26 s on its stray budget (docs/TWO_PHASE.md Sec. 6.6); its 'wall' twin is
-      # batch gpu-interior-air-wall-0.8mm (not run yet: ~900 s of an H200)
+      # batch gpu-interior-air-wall-0.8mm (2026-12-25: 18 s in 1,046 s of one H200)
       sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       sph-dp0.8mm-riemann-wall: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
       # the same with preset fast's sound speed (coefsound 20 for the water, and so for riemann's air): a third of the
@@ -334,11 +334,14 @@ campaigns:
       # batch gpu-interior-air-wall-0.8mm has run); and the 'self' run over the seconds it covers (it stopped at 8.26 s)
       - {name: p25-sway-air-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6]}
-      # the cheap model with 'wall' walls at the paper's dp (batch gpu-interior-air-wall-0.8mm), a comparison of its own
-      # so that it can be made without sph-dp0.8mm-t6's probe file (that run's row: p25-sway-air-0.8mm, same reference
-      # and window)
+      # the cheap model with 'wall' walls at the paper's dp (batch gpu-interior-air-wall-0.8mm, one H200, 2026-12-25),
+      # a comparison of its own so that it can be made without sph-dp0.8mm-t6's probe file (that run's row:
+      # p25-sway-air-0.8mm, same reference and window). Not its cs20 twin: it set aside more air particles than its
+      # budget at 12.00 s (docs/results/two-phase-0.8mm), so it is compared over the window it covers, below
       - {name: p25-sway-air-wall-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
-         candidates: [of-6mm, of-4mm, sph-dp0.8mm-riemann-wall, sph-dp0.8mm-riemann-wall-cs20]}
+         candidates: [of-6mm, of-4mm, sph-dp0.8mm-riemann-wall]}
+      - {name: p25-sway-air-wall-0.8mm-cs20, reference: of-3mm, window_s: [4.5, 11.9],
+         candidates: [of-4mm, sph-dp0.8mm-riemann-wall, sph-dp0.8mm-riemann-wall-cs20]}
       - {name: p25-sway-air-0.8mm-early, reference: of-3mm, window_s: [4.5, 8.2],
          candidates: [of-4mm, sph-dp0.8mm-t6, sph-dp0.8mm-riemann]}
       # the walls read as itself by the air, both models, and the paper's model without density diffusion (their bases
