@@ -104,7 +104,8 @@ def test_bad_sph_batches_are_refused_at_parse_time(tmp_path, batches, message):
 def test_paper_sph_batches_cover_the_2d_sph_runs_once():
     """The paper campaign's batches: the four coarse 2D dp runs; every 0.8 mm 2D SPH run but the p25 sway's (a job
     of its own: one GPU call), Fig. 6's coefsound set in a batch of its own (two GPU calls) but cs20 (a job of its
-    own: it diverges), the faithful two-phase model's (dt 7x smaller) in a batch of their own, and the interior
+    own: it diverges), the cheap two-phase model's and the faithful one's (dt 7x smaller) in batches of their own
+    (a batch runs at the pace of its slowest run), and the interior
     study's best settings (mDBC + floor with accurate's) at dp 1.6 and 0.8 mm in one more."""
     import yaml
 
@@ -123,7 +124,9 @@ def test_paper_sph_batches_cover_the_2d_sph_runs_once():
     assert len(cs) == 4 and set(b["gpu-2d-cs"]) == cs - alone                          # Fig. 6: coefsound 20..80
     best = {"p25-sway-sph2d-0.8mm-mdbc-floor-accurate", "p25-sway-sph2d-1.6mm-mdbc-floor-accurate"}
     assert set(b["gpu-2d-best"]) == best                                               # docs/results/best-2d
-    assert set(b["gpu-2d-fine"]) == fine_2d - mokos - alone - cs - best and len(b["gpu-2d-fine"]) == 7  # 3 single-phase, 4 riemann
+    riemann = {r for r in fine_2d if camp["runs"][r].get("options", {}).get("two_phase") == "riemann"}
+    assert set(b["gpu-2d-fine"]) == fine_2d - mokos - riemann - alone - cs - best and len(b["gpu-2d-fine"]) == 3
+    assert set(b["gpu-2d-fine-air"]) == riemann and len(riemann) == 4                  # one per paper scene
     assert set(b["gpu-2d-mokos"]) == mokos and len(mokos) == 4                        # one per paper scene
 
 

@@ -32,5 +32,6 @@ set-resources:
     gres: "gpu:1"
   sph_batch_gpu-2d-cs: *gpu_batch
   sph_batch_gpu-2d-fine: *gpu_batch
+  sph_batch_gpu-2d-fine-air: *gpu_batch
   sph_batch_gpu-2d-mokos: *gpu_batch
   sph_batch_hard-2d: *gpu_batch
