@@ -166,7 +166,7 @@ campaigns:
       # the other three from landing (docs/results/cs)
       gpu-2d-cs: [p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]
       # one phase and riemann in batches of their own: the seven side by side on one H200 (2026-12-25, tree 7a8552d)
-      # ran 1.5-3.0 s of 35 s in a 420 s call, every run at 1,060-1,100 steps/s (the batch's log), i.e. the one-phase
+      # ran 1.5-3.0 s of 35 s in a 420 s call, every run at 1,060-1,100 steps/s (its progress lines), i.e. the one-phase
       # runs at the pace of the 93 k-particle two-phase ones (about 2 h for 35 s); one 0.8 mm one-phase run alone
       # makes ~12,000 steps/s (440 s for 35 s on an H100)
       gpu-2d-fine: [p25-sway-sph2d-0.8mm-mdbc, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm]
