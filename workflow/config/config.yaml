@@ -301,7 +301,8 @@ campaigns:
       sph-dp0.8mm-riemann: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, air_wall_pressure: self}}
       sph-dp0.8mm-riemann-wall: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann}}
       # the same with preset fast's sound speed (coefsound 20 for the water, and so for riemann's air): a third of the
-      # steps, the cheap model's bid for issue #12's 10 min for 35 s at dp 0.8 mm
+      # steps, the cheap model's bid for issue #12's 10 min for 35 s at dp 0.8 mm. On one H200 (2026-12-25) it set
+      # aside its first air particle at 10.16 s (the right wall's run-up) and stopped at 12.00 s on its budget
       sph-dp0.8mm-riemann-wall-cs20: {solver: sph, scene: p25-sway-1.08hz-6.52mm-interior, dim: 2, resolution_m: 0.0008, end_time_s: 18.0, settle_s: 0.5, options: {phases: 2, two_phase: riemann, coefsound_two_phase: 20.0}}
       # why the paper's model without X still carries an air pressure (P2 mean 35.9 Pa over 10.5-18 s against riemann's
       # 2.0; docs/results/two-phase-5mm): the air reading walls as itself ('self', docs/TWO_PHASE.md Sec. 6.6), and
