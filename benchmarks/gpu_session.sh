@@ -7,10 +7,10 @@
 # call 1 carries .gpu/site.part-00 and .gpu/kcache (or .gpu/kcache.tar.xz: tar -cJf .gpu/kcache.tar.xz -C .gpu/kcache .)
 # (and .whl, if any) and runs phase "stage"; call 2, right after
 # (an idle machine goes back after ~30 s), carries the last part and runs any phase (it unpacks Warp first).
-# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 34.8 MiB at e921cb6), so the pack may need more
-# parts (cat .gpu/site.part-0? > s; rm .gpu/site.part-0?; split -b 23000000 -d -a 2 s .gpu/site.part-: four at
-# e921cb6, where thirds of 30.6 MB plus the tree and kcache.tar.xz passed the limit): "stage" then runs once per
-# part but the last, each call carrying its part (stage keeps every part it is given).
+# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 45.7 MiB at 7a8552d), so the pack needs more
+# parts: `bash benchmarks/split_pack.sh` re-splits it to fit beside the tree and kcache.tar.xz and prints the calls
+# (six at 7a8552d + 1): "stage" then runs once per part but the last, each call carrying its part (stage keeps every
+# part it is given).
 # The workflow on the GPU box (phase "workflow": Snakemake and what it needs, Python 3.12 wheels):
 #   bash benchmarks/pack_workflow.sh      # -> .gpu/whl
 # A call carries at most 64 MiB with the working tree (~15 MiB), so .gpu/whl (~12 MiB) and the restart files of
