@@ -1,6 +1,7 @@
 """The benchmark scripts' argument handling (CPU, tiny cases): they run through the solver's public API
 (Solver.profile, RunConfig.flat), refuse bad options in one line, and write results files."""
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -99,6 +100,40 @@ def test_gpu_session_carry_phase_unpacks_the_carried_results(tmp_path):
                        text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "results/paper/sph/r1/restart.npz").read_bytes() == b"state"
+
+def test_split_pack_parts_fit_a_call_beside_the_tree_and_rejoin(tmp_path):
+    """benchmarks/split_pack.sh in a scratch checkout: the re-split parts join to the same bytes, and every part plus
+    the tree (plus kcache.tar.xz with part 00) stays under the device tool's 64 MiB per call (the 18.5 MB parts used
+    by hand until 2026-12-25 would not, beside this tree); no pack is an error."""
+    import hashlib
+    import lzma
+
+    repo = tmp_path / "repo"
+    (repo / "benchmarks").mkdir(parents=True)
+    (repo / "benchmarks/split_pack.sh").write_bytes((ROOT / "benchmarks/split_pack.sh").read_bytes())
+    (repo / "big.bin").write_bytes(os.urandom(50 * 2**20))    # a 50 MiB tree (untracked, not ignored: carried too)
+    (repo / ".gitignore").write_text(".gpu/\n")
+    subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
+    r = subprocess.run(["bash", "benchmarks/split_pack.sh"], cwd=repo, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "pack-warp.sh first" in r.stderr
+    (repo / ".gpu").mkdir()
+    pack = lzma.compress(os.urandom(50 * 2**20), preset=0)           # incompressible: ~50 MiB
+    half = len(pack) // 2
+    (repo / ".gpu/site.part-00").write_bytes(pack[:half])
+    (repo / ".gpu/site.part-01").write_bytes(pack[half:])
+    (repo / ".gpu/kcache.tar.xz").write_bytes(b"k" * 2**20)
+    r = subprocess.run(["bash", "benchmarks/split_pack.sh"], cwd=repo, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    parts = sorted((repo / ".gpu").glob("site.part-??"))
+    assert len(parts) >= 3
+    assert hashlib.sha256(b"".join(p.read_bytes() for p in parts)).digest() == hashlib.sha256(pack).digest()
+    tree = sum(f.stat().st_size for f in (repo / "benchmarks").iterdir()) + (repo / "big.bin").stat().st_size \
+        + (repo / ".gitignore").stat().st_size
+    for p in parts:
+        extra = 2**20 if p.name == "site.part-00" else 0
+        assert tree + p.stat().st_size + extra < 64 * 2**20
+    assert "stage: carry [\".gpu/site.part-00\", \".gpu/kcache.tar.xz\"]" in r.stdout
+
 
 @pytest.mark.parametrize("args, says", [(["--grid", "4:0.004"], "dim must be 2 or 3"),
                                         (["--grid", "2-0.004"], "DIM:CELL_M"),
