@@ -46,6 +46,9 @@ campaigns:
       p25-sway-of-4mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.004}
       p25-sway-of-3mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.003}
       p25-sway-of-2mm:   {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002}
+      # the same under the rolls' 10 m/s velocity cap (the uncapped run's stop at 31.78 s was an air jet of ~1,800 m/s,
+      # TIMINGS Run P; the cap's watch stops a run whose cap holds past 0.5 s, and its share of steps is recorded)
+      p25-sway-of-2mm-vcap: {solver: openfoam, scene: p25-sway-1.08hz-6.52mm, dim: 2, resolution_m: 0.002, options: {velocity_limit_m_s: 10.0}}
       p50-sway-of-6mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.006}
       p50-sway-of-4mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.004}
       p50-sway-of-3mm:   {solver: openfoam, scene: p50-sway-1.34hz-6.52mm, dim: 2, resolution_m: 0.003}
@@ -56,6 +59,9 @@ campaigns:
       # (r = 1.33, 1.5) gives the finer GCI. The 2 mm run (2026-12-25, one shared core) crawled from t = 31.6 s
       # (deltaT 1.4e-4 -> 5.5e-7 s) and was stopped at 31.78 s (TIMINGS Run P), so this window ends at 31.5 s
       - {name: p25-sway-2mm, reference: p25-sway-of-2mm, window_s: [15.0, 31.5], candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]}
+      # the capped 2 mm run over the paper's window, and against the uncapped one where both ran
+      - {name: p25-sway-2mm-vcap, reference: p25-sway-of-2mm-vcap, window_s: [15.0, 35.0], candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]}
+      - {name: p25-sway-2mm-cap-effect, reference: p25-sway-of-2mm, window_s: [15.0, 31.5], candidates: [p25-sway-of-2mm-vcap]}
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
       p25-sway-fine: [p25-sway-of-4mm, p25-sway-of-3mm, p25-sway-of-2mm]
