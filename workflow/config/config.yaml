@@ -172,9 +172,9 @@ campaigns:
       # the other three from landing (docs/results/cs)
       gpu-2d-cs: [p25-roll-sph2d-cs40, p25-roll-sph2d-cs60, p25-roll-sph2d-cs80]
       # one phase and riemann in batches of their own: the seven side by side on one H200 (2026-12-25, tree 7a8552d)
-      # ran 1.5-3.0 s of 35 s in a 420 s call, every run at 1,060-1,100 steps/s (its progress lines), i.e. the one-phase
-      # runs at the pace of the 93 k-particle two-phase ones (about 2 h for 35 s); one 0.8 mm one-phase run alone
-      # makes ~12,000 steps/s (440 s for 35 s on an H100)
+      # ran 1.5-3.0 s of 35 s in a 420 s call, the one-phase runs at the pace of the 93 k-particle two-phase ones
+      # (1.9-2.7 h for the two-phase ones at that pace), where one 0.8 mm one-phase run alone makes 35 s in 388 s on an H100
+      # (docs/results/fine-2d)
       gpu-2d-fine: [p25-sway-sph2d-0.8mm-mdbc, p50-sway-sph2d-0.8mm, p50-roll-sph2d-0.8mm]
       gpu-2d-fine-air: [p25-sway-sph2d-0.8mm-air, p25-roll-sph2d-0.8mm-air, p50-sway-sph2d-0.8mm-air, p50-roll-sph2d-0.8mm-air]
       gpu-2d-best: [p25-sway-sph2d-0.8mm-mdbc-floor-accurate, p25-sway-sph2d-1.6mm-mdbc-floor-accurate]
@@ -340,8 +340,8 @@ campaigns:
       - {name: p25-sway-mokos-x-5mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [sph-5mm-riemann, sph-5mm-mokos-x0, sph-5mm-mokos-x100, sph-5mm-mokos-x300, sph-5mm-mokos-x1000,
                       sph-5mm-mokos]}
-      # one phase with Table 6's h and c0 at the paper's dp (the cheap two-phase model's 'wall' twin joins it once
-      # batch gpu-interior-air-wall-0.8mm has run); and the 'self' run over the seconds it covers (it stopped at 8.26 s)
+      # one phase with Table 6's h and c0 at the paper's dp (the cheap two-phase model's 'wall' twin has a comparison
+      # of its own, p25-sway-air-wall-0.8mm); and the 'self' run over the seconds it covers (it stopped at 8.26 s)
       - {name: p25-sway-air-0.8mm, reference: of-3mm, window_s: [10.5, 18.0],
          candidates: [of-6mm, of-4mm, sph-dp0.8mm-t6]}
       # the cheap model with 'wall' walls at the paper's dp (batch gpu-interior-air-wall-0.8mm, one H200, 2026-12-25),
