@@ -7,9 +7,9 @@
 # call 1 carries .gpu/site.part-00 and .gpu/kcache (or .gpu/kcache.tar.xz: tar -cJf .gpu/kcache.tar.xz -C .gpu/kcache .)
 # (and .whl, if any) and runs phase "stage"; call 2, right after
 # (an idle machine goes back after ~30 s), carries the last part and runs any phase (it unpacks Warp first).
-# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 45.7 MiB at 7a8552d), so the pack needs more
+# A call carries 64 MiB with the tracked tree (26 MiB at 6d26396, 45.1 MiB at 7a8552d), so the pack needs more
 # parts: `bash benchmarks/split_pack.sh` re-splits it to fit beside the tree and kcache.tar.xz and prints the calls
-# (six at 7a8552d + 1): "stage" then runs once per part but the last, each call carrying its part (stage keeps every
+# (six at 8792615): "stage" then runs once per part but the last, each call carrying its part (stage keeps every
 # part it is given).
 # The workflow on the GPU box (phase "workflow": Snakemake and what it needs, Python 3.12 wheels):
 #   bash benchmarks/pack_workflow.sh      # -> .gpu/whl

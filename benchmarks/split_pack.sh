@@ -4,7 +4,7 @@
 # and untracked-but-not-ignored files, less .gpu/kcache.tar.xz (which the first stage call carries with part 00),
 # less a 1 MiB margin. Prints the stage calls to make. Run from anywhere in the checkout:
 #   bash benchmarks/split_pack.sh
-# (The tree grew from 26 MiB at 6d26396 to 45 MiB at 7a8552d; pack-warp.sh's two halves stopped fitting long ago.)
+# (The tree grew from 26 MiB at 6d26396 to 45.1 MiB at 7a8552d; pack-warp.sh's two halves stopped fitting long ago.)
 set -euo pipefail
 root=$(git rev-parse --show-toplevel)
 cd "$root"

@@ -101,6 +101,7 @@ def test_gpu_session_carry_phase_unpacks_the_carried_results(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "results/paper/sph/r1/restart.npz").read_bytes() == b"state"
 
+
 def test_split_pack_parts_fit_a_call_beside_the_tree_and_rejoin(tmp_path):
     """benchmarks/split_pack.sh in a scratch checkout: the re-split parts join to the same bytes, and every part plus
     the tree (plus kcache.tar.xz with part 00) stays under the device tool's 64 MiB per call (the 18.5 MB parts used
