@@ -59,9 +59,11 @@ campaigns:
       # (r = 1.33, 1.5) gives the finer GCI. The 2 mm run (2026-12-25, one shared core) crawled from t = 31.6 s
       # (deltaT 1.4e-4 -> 5.5e-7 s) and was stopped at 31.78 s (TIMINGS Run P), so this window ends at 31.5 s
       - {name: p25-sway-2mm, reference: p25-sway-of-2mm, window_s: [15.0, 31.5], candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]}
-      # the capped 2 mm run over the paper's window, and against the uncapped one where both ran
-      - {name: p25-sway-2mm-vcap, reference: p25-sway-of-2mm-vcap, window_s: [15.0, 35.0], candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]}
-      - {name: p25-sway-2mm-cap-effect, reference: p25-sway-of-2mm, window_s: [15.0, 31.5], candidates: [p25-sway-of-2mm-vcap]}
+      # the capped 2 mm run, and against the uncapped one where both ran: it did not reach 35 s either (2026-12-25, one
+      # core: deltaT down to 4.9e-5 s by 30.9 s, the cap acting on 21 % of its steps; stopped for time at 30.94 s,
+      # TIMINGS Run Q), so both windows end at 30.9 s
+      - {name: p25-sway-2mm-vcap, reference: p25-sway-of-2mm-vcap, window_s: [15.0, 30.9], candidates: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]}
+      - {name: p25-sway-2mm-cap-effect, reference: p25-sway-of-2mm, window_s: [15.0, 30.9], candidates: [p25-sway-of-2mm-vcap]}
     mesh_convergence:
       p25-sway: [p25-sway-of-6mm, p25-sway-of-4mm, p25-sway-of-3mm]
       p25-sway-fine: [p25-sway-of-4mm, p25-sway-of-3mm, p25-sway-of-2mm]
