@@ -226,8 +226,8 @@ def column_table(comparison: dict, paths: list[str], probe: str = "P1", allow_pa
     """Per run of a comparison (the reference first, then its candidates, in the order of ``paths``) and column bin:
     the gauge ``probe``'s total pressure over the hydrostatic pressure of the water column above it at the nearest
     wave probe, and the share of the window the column spends in the bin (``sloshing.metrics
-    .column_pressure_profile``, over the comparison's window). A run without wave probes has no rows.
-    ``allow_partial``: as in :func:`compare`."""
+    .column_pressure_profile``, over the comparison's window). A run without wave probes or the gauge, or whose
+    column reads nothing in the window (every bin's ratio NaN), has no rows. ``allow_partial``: as in :func:`compare`."""
     names = [comparison["reference"], *comparison["candidates"]]
     if len(names) != len(paths):
         raise ValueError(f"comparison {comparison['name']!r}: {len(names)} runs but {len(paths)} probe files")
@@ -239,6 +239,8 @@ def column_table(comparison: dict, paths: list[str], probe: str = "P1", allow_pa
             continue
         col = probes.gauge_column_m(ds).sel(probe=probe)
         prof = metrics.column_pressure_profile(probes.total_pressure(ds).sel(probe=probe), col, t0, t1, _rho_g(ds))
+        if bool(np.isnan(prof["ratio"].values).all()):
+            continue
         for k in range(prof.sizes["column_bin"]):
             rows.append({"comparison": comparison["name"], "run": n, "solver": ds.attrs["solver"],
                          "resolution_m": float(ds.attrs["resolution_m"]), "probe": probe,

@@ -283,9 +283,7 @@ def column_figure(files: list[str], names: list[str] | None, window: tuple[float
 
     names, table_out = _figure_inputs(files, names, out, table_out)
     comp = {"name": "column", "reference": names[0], "candidates": names[1:], "window_s": [float(v) for v in window]}
-    t = campaign.column_table(comp, list(files), probe=probe)   # a run without wave probes or the gauge: no rows
-    blank = [n for n, g in t.groupby("run") if g["ratio"].isna().all()]   # wave probes all NaN in the window
-    t = t[~t["run"].isin(blank)]
+    t = campaign.column_table(comp, list(files), probe=probe)   # no rows: no wave probes, gauge or column reading
     bare = [n for n in names if n not in set(t["run"])]
     if names[0] in bare:
         raise ValueError(f"the reference {files[0]} has no wave probes (elevation_m), no gauge {probe} or no column "

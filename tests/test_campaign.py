@@ -183,10 +183,12 @@ def _write_column(path, ratio, solver="openfoam", column_m=0.02):
 def test_column_table_reads_each_run_against_its_own_column(tmp_path):
     """Two runs under the same 20 mm column, one reading its hydrostatic pressure, the other 0.6 of it: the table
     gives 1.0 and 0.6 in the 20-30 mm bin, the whole window as its share, and none in the other bins; a run
-    without wave probes has no rows; the figure is written, also for an empty table."""
-    comp = {"name": "c", "reference": "ref", "candidates": ["low", "bare"], "window_s": [1.0, 3.0]}
+    without wave probes, or whose column reads nothing in the window, has no rows; the figure is written, also for
+    an empty table."""
+    comp = {"name": "c", "reference": "ref", "candidates": ["low", "bare", "blind"], "window_s": [1.0, 3.0]}
     paths = [_write_column(tmp_path / "ref.nc", 1.0), _write_column(tmp_path / "low.nc", 0.6, solver="sph"),
-             _write(tmp_path / "bare.nc", 100.0)]
+             _write(tmp_path / "bare.nc", 100.0),
+             _write_column(tmp_path / "blind.nc", 1.0, solver="sph", column_m=np.nan)]
     t = campaign.column_table(comp, paths)
     assert set(t["run"]) == {"ref", "low"} and set(t["wave_probe"]) == {"W2"}
     hit = t[t["column_lo_m"] == 0.020].set_index("run")
@@ -195,8 +197,8 @@ def test_column_table_reads_each_run_against_its_own_column(tmp_path):
     assert t[t["column_lo_m"] != 0.020]["ratio"].isna().all()
     assert plots.column_pressure(t, tmp_path / "c.png", reference="ref").stat().st_size > 0
     assert plots.column_pressure(t.iloc[0:0], tmp_path / "e.png").stat().st_size > 0
-    with pytest.raises(ValueError, match="2 probe files"):
-        campaign.column_table(comp, paths[:2])
+    with pytest.raises(ValueError, match="3 probe files"):
+        campaign.column_table(comp, paths[:3])
     # the comparison table: the pressure under the same column relative to the reference's, for runs with wave probes
     d = campaign.compare_pair(probes.open(paths[1]), probes.open(paths[0]), 1.0, 3.0, 1 / F).set_index("probe")
     assert float(d.loc["P1", "column_pressure_vs_reference"]) == pytest.approx(0.6)
