@@ -21,12 +21,13 @@ cat .gpu/site.part-?? > "$work/site.tar.xz"
 xz -t "$work/site.tar.xz" || { echo "split_pack.sh: the parts do not make a whole pack" >&2; exit 3; }
 rm -f .gpu/site.part-??
 split -b "$part" -d -a 2 "$work/site.tar.xz" .gpu/site.part-
-n=$(ls .gpu/site.part-?? | wc -l)
-echo "tree $tree bytes, kcache $kcache bytes: $n parts of at most $part bytes"
-for p in .gpu/site.part-??; do
+parts=(.gpu/site.part-??)
+last=${parts[-1]}
+echo "tree $tree bytes, kcache $kcache bytes: ${#parts[@]} parts of at most $part bytes"
+for p in "${parts[@]}"; do
   extra=""
   [ "$p" != .gpu/site.part-00 ] || [ "$kcache" = 0 ] || extra=', ".gpu/kcache.tar.xz"'
-  if [ "$p" = "$(ls .gpu/site.part-?? | tail -1)" ]; then
+  if [ "$p" = "$last" ]; then
     echo "  last: carry [\"$p\"] with the first call of any other phase"
   else
     echo "  stage: carry [\"$p\"$extra], bash benchmarks/gpu_session.sh stage"
